@@ -1,0 +1,195 @@
+"""The parameter file: load, convert to SI with pint, validate.
+
+One YAML file (``parameters.yml`` at the repository root, or the file named by
+the environment variable ``DERIVATIONS_PARAMETERS``) feeds every number of the
+book. Each value is a string with a unit; inside the code everything is SI
+(m, s, rad, m/s, m/s²). A bad file raises :class:`ParameterError`, whose
+message is one line naming the field and its allowed range.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import pint
+import yaml
+
+UREG = pint.UnitRegistry()
+UREG.define("ppm = 1e-6 = _ = ppm")
+Q_ = UREG.Quantity
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_FILE = ROOT / "parameters.yml"
+ENV_VAR = "DERIVATIONS_PARAMETERS"
+
+
+class ParameterError(ValueError):
+    """A parameter is missing, unknown, without a unit, or out of range."""
+
+
+# field -> (section, SI unit, dimensionality source, check, description of range)
+def _positive(v):
+    return v > 0
+
+
+def _bank(v):
+    return 0 < v < math.pi / 2
+
+
+def _nonzero(v):
+    return v != 0
+
+
+def _turn(v):
+    return 0 < abs(v) <= 2 * math.pi
+
+
+def _latitude(v):
+    return -math.pi / 2 < v < math.pi / 2
+
+
+def _altitude(v):
+    return -500 <= v <= 30e3
+
+
+SPEC = {
+    "delta_r": ("requirement", "m", _positive, "> 0 m"),
+    "outage": ("requirement", "s", _positive, "> 0 s"),
+    "bank": ("manoeuvres", "rad", _bank, "in (0 deg, 90 deg)"),
+    "turn_angle": ("manoeuvres", "rad", _turn, "in (0 deg, 360 deg] in magnitude"),
+    "delta_v": ("manoeuvres", "m/s", _nonzero, "!= 0 m/s"),
+    "roll_rate": ("manoeuvres", "rad/s", _positive, "> 0 deg/s"),
+    "acceleration": ("manoeuvres", "m/s^2", _positive, "> 0 m/s^2"),
+    "speed": ("flight", "m/s", _positive, "> 0 m/s"),
+    "altitude": ("flight", "m", _altitude, "in [-500 m, 30 km]"),
+    "latitude": ("flight", "rad", _latitude, "in (-90 deg, 90 deg)"),
+    "radius": ("earth", "m", _positive, "> 0 m"),
+    "gravity": ("earth", "m/s^2", _positive, "> 0 m/s^2"),
+}
+HORIZONS = ("worst", "outage")
+SECTIONS = {"requirement", "manoeuvres", "flight", "earth"}
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """All parameters in SI units (m, s, rad, m/s, m/s²)."""
+
+    delta_r: float
+    outage: float
+    bank: float
+    turn_angle: float
+    delta_v: float
+    roll_rate: float
+    acceleration: float
+    speed: float
+    altitude: float
+    latitude: float
+    radius: float
+    gravity: float
+    horizon: str = "worst"
+    source: str = ""
+
+    @property
+    def schuler_period(self) -> float:
+        """T_S = 2π·sqrt(R/g) in seconds."""
+        return 2 * math.pi * math.sqrt(self.radius / self.gravity)
+
+    def with_overrides(self, **values) -> "Parameters":
+        """A copy with some fields replaced; values are quantity strings or SI floats."""
+        new = {}
+        for key, value in values.items():
+            if value is None:
+                continue
+            if key == "horizon":
+                new[key] = _horizon(value, "horizon")
+                continue
+            if key not in SPEC:
+                raise ParameterError(f"{key}: unknown parameter (allowed: {', '.join(SPEC)})")
+            si = parse_quantity(key, value) if isinstance(value, str) else float(value)
+            _check(key, si, value)
+            new[key] = si
+        return replace(self, **new)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def parse_quantity(field: str, text) -> float:
+    """Parse ``"2 nmi"``-style text for ``field`` and return its SI magnitude."""
+    section, unit, _check_fn, _rng = SPEC[field]
+    if not isinstance(text, str):
+        raise ParameterError(f"{section}.{field}: needs a value with a unit, e.g. \"1 {unit}\", got {text!r}")
+    try:
+        q = Q_(text)
+    except Exception:
+        raise ParameterError(f"{section}.{field}: cannot read {text!r} as a quantity with a unit") from None
+    if not isinstance(q, pint.Quantity) or (q.dimensionless and unit != "rad"):
+        raise ParameterError(f"{section}.{field}: {text!r} has no unit; give it in {unit}")
+    try:
+        value = q.to(unit).magnitude
+    except pint.DimensionalityError:
+        raise ParameterError(f"{section}.{field}: {text!r} is not convertible to {unit}") from None
+    if unit == "rad" and q.unitless:
+        raise ParameterError(f"{section}.{field}: {text!r} has no unit; give it in deg or rad")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{section}.{field}: {text!r} is not a finite number")
+    return value
+
+
+def _check(field, value, text=None):
+    section, unit, ok, rng = SPEC[field]
+    if not ok(value):
+        shown = repr(text) if isinstance(text, str) else f"{value:g} {unit}"
+        raise ParameterError(f"{section}.{field}: {shown} is out of range; allowed {rng}")
+
+
+def _horizon(value, where):
+    if value not in HORIZONS:
+        raise ParameterError(f"{where}: {value!r} is not allowed; use one of {', '.join(HORIZONS)}")
+    return value
+
+
+def parameter_file() -> Path:
+    """The file in force: $DERIVATIONS_PARAMETERS or ``parameters.yml``."""
+    return Path(os.environ.get(ENV_VAR) or DEFAULT_FILE)
+
+
+def load(path=None) -> Parameters:
+    """Load and validate a parameter file (default: :func:`parameter_file`)."""
+    path = Path(path) if path is not None else parameter_file()
+    try:
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ParameterError(f"parameter file {path}: not found") from None
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" (line {line + 1})" if line is not None else ""
+        raise ParameterError(f"parameter file {path}: not valid YAML{where}") from None
+    if not isinstance(raw, dict):
+        raise ParameterError(f"parameter file {path}: must be a mapping of sections {sorted(SECTIONS)}")
+    for section in raw:
+        if section not in SECTIONS:
+            raise ParameterError(f"{section}: unknown section (allowed: {', '.join(sorted(SECTIONS))})")
+    values = {}
+    horizon = "worst"
+    for section, body in raw.items():
+        if not isinstance(body, dict):
+            raise ParameterError(f"{section}: must be a mapping of fields")
+        for key, text in body.items():
+            if section == "requirement" and key == "horizon":
+                horizon = _horizon(text, "requirement.horizon")
+                continue
+            if key not in SPEC or SPEC[key][0] != section:
+                allowed = [k for k, v in SPEC.items() if v[0] == section]
+                if section == "requirement":
+                    allowed.append("horizon")
+                raise ParameterError(f"{section}.{key}: unknown field (allowed: {', '.join(allowed)})")
+            values[key] = parse_quantity(key, text)
+            _check(key, values[key], text)
+    missing = [f"{SPEC[k][0]}.{k}" for k in SPEC if k not in values]
+    if missing:
+        raise ParameterError(f"{missing[0]}: missing (every field of {', '.join(sorted(SECTIONS))} is required)")
+    return Parameters(**values, horizon=horizon, source=str(path))

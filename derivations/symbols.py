@@ -1,0 +1,97 @@
+"""Every symbol of the book, declared once with its assumptions.
+
+Names follow the paper. Frame: the body frame (Russian БСК) of the aircraft,
+X forward, Y up (normal), Z to the right. Angles are in radians, rates in
+rad/s, specific force in m/s^2, lengths in metres, time in seconds.
+
+Errors are real numbers of either sign (``real=True``); physical constants and
+magnitudes are ``positive=True``; time is ``nonnegative``. Assumptions matter:
+SymPy simplifies ``sqrt(R/g)**2`` to ``R/g`` only because R and g are positive.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+AXES = ("X", "Y", "Z")
+
+# --- time, Earth ---------------------------------------------------------
+t = sp.Symbol("t", nonnegative=True)
+#: radius of the Earth (the paper's "радиус земного сфероида")
+R = sp.Symbol("R", positive=True)
+#: magnitude of gravity
+g = sp.Symbol("g", positive=True)
+#: Schuler period, used only to compare with the paper's printed forms
+T_S = sp.Symbol("T_S", positive=True)
+#: Schuler angular frequency sqrt(g/R)
+nu = sp.Symbol("nu", positive=True)
+
+# --- one-channel state and its forcing (eqs. 3-4) -------------------------
+#: horizontal velocity error (paper: δv)
+dv = sp.Function("delta_v", real=True)
+#: angle between computed and true vertical (paper: α)
+alpha = sp.Function("alpha", real=True)
+#: horizontal position error (paper: δr)
+dr = sp.Function("delta_r", real=True)
+#: horizontal projection of the accelerometer errors (paper: δa), constant
+da = sp.Symbol("delta_a", real=True)
+#: horizontal projection of the gyro errors (paper: δω), constant
+dw = sp.Symbol("delta_omega", real=True)
+#: initial vertical error (paper: α0)
+alpha0 = sp.Symbol("alpha_0", real=True)
+#: initial velocity error
+dv0 = sp.Symbol("delta_v_0", real=True)
+
+# --- the requirement ------------------------------------------------------
+#: allowed horizontal position error (paper: δr, "≈ 3.8 km")
+delta_r = sp.Symbol("delta_r", positive=True)
+#: GNSS outage time during which δr must hold (paper: t = 10 min)
+t_out = sp.Symbol("t_out", positive=True)
+
+# --- manoeuvres -----------------------------------------------------------
+#: bank angle of the heading turn (paper: γ)
+gamma = sp.Symbol("gamma", positive=True)
+#: heading change of the turn
+dpsi = sp.Symbol("Delta_psi", real=True)
+#: yaw rate about the body Y axis during the turn (paper: ω_Y)
+omega_turn = sp.Symbol("omega_Y", real=True)
+#: longitudinal speed increment (paper: dV)
+dV = sp.Symbol("dV", positive=True)
+
+# --- body-frame kinematics (eqs. 1-2) -------------------------------------
+#: absolute angular rate components in the body frame
+w = {i: sp.Symbol(f"omega_{i}", real=True) for i in AXES}
+#: specific force ("кажущееся ускорение") components in the body frame
+a = {i: sp.Symbol(f"a_{i}", real=True) for i in AXES}
+
+# --- gyro errors ------------------------------------------------------------
+#: systematic drifts Δω_i
+gyro_drift = {i: sp.Symbol(f"Delta_omega_{i}", real=True) for i in AXES}
+#: scale-factor errors δk_ωi
+gyro_scale = {i: sp.Symbol(f"delta_k_omega_{i}", real=True) for i in AXES}
+#: misalignments ω_ij (i ≠ j)
+gyro_mis = {(i, j): sp.Symbol(f"omega_{i}{j}", real=True)
+            for i in AXES for j in AXES if i != j}
+
+# --- accelerometer errors ---------------------------------------------------
+#: biases ("смещения нулей") Δa_i
+accel_bias = {i: sp.Symbol(f"Delta_a_{i}", real=True) for i in AXES}
+#: scale-factor errors δk_ai
+accel_scale = {i: sp.Symbol(f"delta_k_a_{i}", real=True) for i in AXES}
+#: misalignments a_ij (i ≠ j)
+accel_mis = {(i, j): sp.Symbol(f"a_{i}{j}", real=True)
+             for i in AXES for j in AXES if i != j}
+
+# --- attitude errors at levelling / in the turn -----------------------------
+#: pitch error δθ (about body Z) and roll error δγ (about body X)
+dtheta = sp.Function("delta_theta", real=True)
+dgamma = sp.Function("delta_gamma", real=True)
+dtheta0 = sp.Symbol("delta_theta_0", real=True)
+dgamma0 = sp.Symbol("delta_gamma_0", real=True)
+#: true pitch and roll at levelling (small)
+theta = sp.Symbol("theta", real=True)
+roll = sp.Symbol("gamma_r", real=True)
+
+#: the bound a row of a table is solved for (a magnitude)
+bound = sp.Symbol("b", positive=True)
+
+__all__ = [name for name in dir() if not name.startswith("_") and name != "sp"]

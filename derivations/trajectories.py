@@ -1,0 +1,335 @@
+"""Parameterised flight trajectories for the strapdown verification.
+
+Small, plain-numpy generators of the "characteristic manoeuvres" of the paper:
+straight level flight, a coordinated heading turn with roll-in / roll-out at a
+finite roll rate, and a longitudinal speed change, plus the concatenation of
+such segments.  The output is exactly what :func:`pyins.sim.generate_imu`
+needs (time, lla, rph, velocity_n); the IMU readings themselves are produced
+by pyins from it (see :mod:`derivations.strapdown`).
+
+Frames, units and sign conventions
+----------------------------------
+* **Inputs** are SI with angles in **radians**: speed [m/s], altitude [m],
+  latitude / longitude / heading / bank / turn angle [rad], roll rate [rad/s],
+  longitudinal acceleration [m/s^2], time step and durations [s].
+* **Outputs** follow pyins: ``lla`` = (latitude [deg], longitude [deg],
+  altitude [m]); ``rph`` = (roll, pitch, heading) in **degrees**;
+  ``velocity_n`` in the local **NED** frame [m/s].
+* pyins body frame: x forward, y right wing, z down.  The paper's body frame
+  is X forward, Y up, Z right, i.e. ``X = x``, ``Y = -z``, ``Z = y``.
+* Heading ψ is measured from north towards east (NED, right-handed about
+  down).  Roll φ is positive right wing down.  A positive heading change is
+  a right turn (clockwise seen from above) and is flown with positive roll.
+* Coordinated turn: the turn rate is ψ̇ = g·tan(φ)/V with g the pyins (WGS84
+  Somigliana) gravity at the initial latitude and the flight altitude.  Pitch
+  is held at zero, the velocity is along the heading (no sideslip, no angle
+  of attack modelled), altitude is constant (vertical velocity 0).
+
+The attitude / speed profiles are evaluated analytically at every sample
+(e.g. heading during a constant-rate roll-in is ψ0 + g/(V·p)·(−ln cos(p·τ))),
+so segment boundaries need not fall on the sampling grid and heading, roll
+and speed are continuous everywhere.  Position is obtained by integrating the
+NED velocity with the same cubic-spline scheme pyins uses internally.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from pyins import earth
+
+__all__ = [
+    "Trajectory", "Segment", "straight", "turn", "speed_change",
+    "concatenate", "straight_level_flight", "heading_turn_flight",
+    "speed_change_flight", "schuler_period",
+]
+
+
+@dataclass
+class Trajectory:
+    """Sampled trajectory in the form pyins wants.
+
+    Attributes
+    ----------
+    time : ndarray, shape (n,)
+        Time [s], starting at 0 with constant step.
+    lla : ndarray, shape (n, 3)
+        Latitude [deg], longitude [deg], altitude [m].
+    rph : ndarray, shape (n, 3)
+        Roll, pitch, heading [deg] (pyins convention, body x-fwd/y-right/z-down
+        relative to NED).
+    velocity_n : ndarray, shape (n, 3)
+        NED velocity [m/s].
+    events : dict
+        Named event times [s], e.g. ``'manoeuvre_start'``, ``'manoeuvre_end'``.
+    segments : list of str
+        Human-readable description of the segments.
+    cache : dict
+        Scratch space used by :mod:`derivations.strapdown` (ideal IMU, reference
+        run).  Not part of the physical description.
+    """
+    time: np.ndarray
+    lla: np.ndarray
+    rph: np.ndarray
+    velocity_n: np.ndarray
+    events: dict = field(default_factory=dict)
+    segments: list = field(default_factory=list)
+    cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def dt(self) -> float:
+        return float(self.time[1] - self.time[0])
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0])
+
+
+@dataclass
+class Segment:
+    """One flight segment with an analytic profile.
+
+    ``profile(tau, V0, psi0)`` returns (V, psi, roll) arrays [m/s, rad, rad] for
+    local times ``0 <= tau <= duration`` given the speed and heading at the
+    segment start.  ``V_end`` / ``psi_end`` give the end state.
+    """
+    duration: float
+    profile: Callable
+    end: Callable
+    name: str
+    is_manoeuvre: bool = False
+
+
+def _gravity(latitude: float, altitude: float) -> float:
+    return float(earth.gravity(np.rad2deg(latitude), altitude))
+
+
+def straight(duration: float) -> Segment:
+    """Straight level flight at constant speed and heading for ``duration`` s."""
+    if duration < 0:
+        raise ValueError("duration must be non-negative")
+
+    def profile(tau, V0, psi0):
+        return np.full_like(tau, V0), np.full_like(tau, psi0), np.zeros_like(tau)
+
+    return Segment(duration, profile, lambda V0, psi0: (V0, psi0),
+                   f"straight {duration:g} s")
+
+
+def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
+         g: float) -> Segment:
+    """Coordinated level heading turn.
+
+    Roll goes linearly from 0 to ±``bank`` at ``roll_rate`` (roll-in), is held,
+    and goes back linearly to 0 at the same rate (roll-out).  During the whole
+    segment ψ̇ = g·tan(φ)/V (so heading keeps changing during roll-in/out),
+    and the held-bank duration is chosen so that the total heading change is
+    exactly ``delta_psi``.
+
+    Parameters
+    ----------
+    delta_psi : float
+        Heading change [rad]; positive = right turn (positive roll).
+    bank : float
+        Bank angle magnitude during the steady part [rad], 0 < bank < π/2.
+    roll_rate : float
+        Roll rate magnitude during roll-in/out [rad/s].
+    speed : float
+        True airspeed = ground speed [m/s] (constant in the turn).
+    g : float
+        Gravity magnitude used for the coordinated-turn condition [m/s^2].
+    """
+    if not 0 < bank < np.pi / 2:
+        raise ValueError("bank must be in (0, pi/2) rad")
+    if roll_rate <= 0 or speed <= 0:
+        raise ValueError("roll_rate and speed must be positive")
+    sgn = 1.0 if delta_psi >= 0 else -1.0
+    t_roll = bank / roll_rate
+    k = g / (speed * roll_rate)
+    dpsi_roll = k * (-np.log(np.cos(bank)))          # heading change of one ramp
+    turn_rate = g * np.tan(bank) / speed
+    t_hold = (abs(delta_psi) - 2 * dpsi_roll) / turn_rate
+    if t_hold < 0:
+        raise ValueError("turn angle too small for this bank / roll rate; "
+                         "reduce the bank angle")
+    duration = 2 * t_roll + t_hold
+
+    def profile(tau, V0, psi0):
+        tau = np.asarray(tau, dtype=float)
+        roll = np.empty_like(tau)
+        dpsi = np.empty_like(tau)
+        a = tau <= t_roll
+        b = (tau > t_roll) & (tau <= t_roll + t_hold)
+        c = tau > t_roll + t_hold
+        roll[a] = roll_rate * tau[a]
+        dpsi[a] = k * (-np.log(np.cos(roll[a])))
+        roll[b] = bank
+        dpsi[b] = dpsi_roll + turn_rate * (tau[b] - t_roll)
+        s = np.clip(duration - tau[c], 0.0, t_roll)   # time left to wings level
+        roll[c] = roll_rate * s
+        dpsi[c] = abs(delta_psi) - k * (-np.log(np.cos(roll[c])))
+        return np.full_like(tau, V0), psi0 + sgn * dpsi, sgn * roll
+
+    return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi),
+                   f"turn {np.rad2deg(delta_psi):g} deg at bank "
+                   f"{np.rad2deg(bank):g} deg, roll rate "
+                   f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)",
+                   is_manoeuvre=True)
+
+
+def speed_change(delta_v: float, acceleration: float) -> Segment:
+    """Longitudinal speed change ``delta_v`` [m/s] at constant ``acceleration``.
+
+    ``acceleration`` [m/s^2] is a magnitude; the sign is taken from
+    ``delta_v``.  Heading constant, wings level, pitch zero.
+    """
+    if acceleration <= 0:
+        raise ValueError("acceleration must be positive")
+    duration = abs(delta_v) / acceleration
+    a = np.sign(delta_v) * acceleration
+
+    def profile(tau, V0, psi0):
+        tau = np.asarray(tau, dtype=float)
+        return V0 + a * tau, np.full_like(tau, psi0), np.zeros_like(tau)
+
+    return Segment(duration, profile, lambda V0, psi0: (V0 + delta_v, psi0),
+                   f"speed change {delta_v:+g} m/s at {acceleration:g} m/s^2 "
+                   f"({duration:.1f} s)", is_manoeuvre=True)
+
+
+def _integrate_lla(time, velocity_n, lat0_deg, lon0_deg, alt):
+    """Integrate NED velocity to lla the same way pyins.sim.generate_imu does."""
+    lat0 = np.deg2rad(lat0_deg)
+    lat = np.full_like(time, lat0)
+    for _ in range(3):
+        rn, _, _ = earth.principal_radii(np.rad2deg(lat), alt)
+        lat = lat0 + CubicSpline(time, velocity_n[:, 0] / rn).antiderivative()(time)
+    lat_deg = np.rad2deg(lat)
+    _, _, rp = earth.principal_radii(lat_deg, alt)
+    lon = lon0_deg + np.rad2deg(
+        CubicSpline(time, velocity_n[:, 1] / rp).antiderivative()(time))
+    lla = np.empty((len(time), 3))
+    lla[:, 0] = lat_deg
+    lla[:, 1] = lon
+    lla[:, 2] = alt
+    return lla
+
+
+def concatenate(segments: Sequence[Segment], speed: float, altitude: float,
+                latitude: float, dt: float, longitude: float = 0.0,
+                heading: float = 0.0) -> Trajectory:
+    """Sample a sequence of segments on a uniform grid ``t = k·dt``.
+
+    Parameters
+    ----------
+    segments : sequence of Segment
+        Flown in order; each starts from the end speed/heading of the previous.
+    speed : float
+        Initial speed [m/s].
+    altitude : float
+        Constant altitude [m].
+    latitude, longitude : float
+        Initial position [rad].
+    dt : float
+        Sampling step [s] (the IMU rate is 1/dt).
+    heading : float
+        Initial heading [rad] from north towards east.
+
+    Returns
+    -------
+    Trajectory
+        With ``events['manoeuvre_start']`` / ``['manoeuvre_end']`` set to the
+        start of the first and the end of the last manoeuvre segment (turn or
+        speed change), and ``events['end']``.
+    """
+    starts = np.cumsum([0.0] + [s.duration for s in segments])
+    total = starts[-1]
+    n = int(np.floor(total / dt + 1e-9)) + 1
+    time = np.arange(n) * dt
+    V = np.empty(n)
+    psi = np.empty(n)
+    roll = np.empty(n)
+    V0, psi0 = speed, heading
+    events = {}
+    for i, seg in enumerate(segments):
+        t0, t1 = starts[i], starts[i + 1]
+        last = i == len(segments) - 1
+        mask = (time >= t0) & ((time <= t1) if last else (time < t1))
+        V[mask], psi[mask], roll[mask] = seg.profile(time[mask] - t0, V0, psi0)
+        if seg.is_manoeuvre:
+            events.setdefault("manoeuvre_start", t0)
+            events["manoeuvre_end"] = t1
+        V0, psi0 = seg.end(V0, psi0)
+    events["end"] = time[-1]
+
+    velocity_n = np.zeros((n, 3))
+    velocity_n[:, 0] = V * np.cos(psi)
+    velocity_n[:, 1] = V * np.sin(psi)
+    rph = np.zeros((n, 3))
+    rph[:, 0] = np.rad2deg(roll)
+    rph[:, 2] = np.rad2deg(psi)
+    lla = _integrate_lla(time, velocity_n, np.rad2deg(latitude),
+                         np.rad2deg(longitude), altitude)
+    return Trajectory(time, lla, rph, velocity_n, events,
+                      [s.name for s in segments])
+
+
+def straight_level_flight(duration: float, speed: float = 200.0,
+                          altitude: float = 10e3,
+                          latitude: float = np.deg2rad(50.0),
+                          dt: float = 0.1, heading: float = 0.0,
+                          longitude: float = 0.0) -> Trajectory:
+    """Straight level flight at constant speed and heading (SI, radians)."""
+    return concatenate([straight(duration)], speed, altitude, latitude, dt,
+                       longitude, heading)
+
+
+def heading_turn_flight(delta_psi: float = np.pi, bank: float = np.deg2rad(30.0),
+                        speed: float = 200.0, altitude: float = 10e3,
+                        latitude: float = np.deg2rad(50.0),
+                        roll_rate: float = np.deg2rad(10.0), dt: float = 0.1,
+                        t_before: float = 60.0, t_after: float = 2700.0,
+                        heading: float = 0.0, longitude: float = 0.0
+                        ) -> Trajectory:
+    """Straight → coordinated heading turn ``delta_psi`` → straight.
+
+    ``t_before`` / ``t_after`` [s] are the straight-flight durations before and
+    after the turn (the default 45 min after covers the Schuler peak at T_S/2).
+    Turn rate uses the pyins gravity at the initial latitude and altitude.
+    """
+    g = _gravity(latitude, altitude)
+    segs = [straight(t_before), turn(delta_psi, bank, roll_rate, speed, g),
+            straight(t_after)]
+    return concatenate(segs, speed, altitude, latitude, dt, longitude, heading)
+
+
+def speed_change_flight(delta_v: float = 200.0, acceleration: float = 2.0,
+                        speed: float = 200.0, altitude: float = 10e3,
+                        latitude: float = np.deg2rad(50.0), dt: float = 0.1,
+                        t_before: float = 60.0, t_after: float = 2700.0,
+                        heading: float = 0.0, longitude: float = 0.0
+                        ) -> Trajectory:
+    """Straight → longitudinal speed change ``delta_v`` → straight.
+
+    ``speed`` is the initial speed; the final one is ``speed + delta_v``.
+    """
+    segs = [straight(t_before), speed_change(delta_v, acceleration),
+            straight(t_after)]
+    return concatenate(segs, speed, altitude, latitude, dt, longitude, heading)
+
+
+def schuler_period(latitude: float, altitude: float, direction: str = "mean"
+                   ) -> float:
+    """Schuler period 2π·sqrt(R/g) [s] with the pyins Earth model.
+
+    ``latitude`` in rad.  ``direction`` 'north' uses the meridian radius
+    R_N + h, 'east' the prime-vertical radius R_E + h, 'mean' their geometric
+    mean.  g is the WGS84 (Somigliana, free-air corrected) gravity; at 50° and
+    10 km T_S ≈ 84.6 min, at the equator and sea level ≈ 84.4 min.
+    """
+    rn, re, _ = earth.principal_radii(np.rad2deg(latitude), altitude)
+    R = {"north": rn, "east": re, "mean": np.sqrt(rn * re)}[direction]
+    return float(2 * np.pi * np.sqrt(R / _gravity(latitude, altitude)))

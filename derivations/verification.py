@@ -1,0 +1,3 @@
+"""Placeholder replaced below."""
+def json_extra(p):
+    return {}

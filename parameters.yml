@@ -1,0 +1,37 @@
+# The one parameter file of the book. Every table, plot and number in the prose
+# is computed from it: change a value, run `make book`, and the book follows.
+# Each value is a string with a unit (pint syntax); the loader converts to SI
+# and checks each field's range. Another file can be used instead by setting
+# DERIVATIONS_PARAMETERS=/path/to/file.yml.
+
+requirement:
+  # allowed horizontal position error: the paper's "2 nautical miles in 10 min"
+  delta_r: "2 nmi"
+  # GNSS outage during which delta_r must hold (the drift bound's time)
+  outage: "10 min"
+  # which time the five manoeuvre bounds are taken at: "worst" (the Schuler
+  # peak after the manoeuvre, the paper's reading) or "outage"
+  horizon: worst
+
+manoeuvres:
+  # bank angle of the heading turn (paper: gamma = 30 deg)
+  bank: "30 deg"
+  # heading change of the turn (paper: 180 deg)
+  turn_angle: "180 deg"
+  # longitudinal speed increment (paper: dV = 200 m/s)
+  delta_v: "200 m/s"
+  # roll rate into and out of the turn (simulation only)
+  roll_rate: "10 deg/s"
+  # longitudinal acceleration of the speed change (simulation only)
+  acceleration: "2 m/s^2"
+
+flight:
+  # simulation only: the one-channel model does not depend on them
+  speed: "200 m/s"
+  altitude: "10 km"
+  latitude: "50 deg"
+
+earth:
+  # the one-channel model's R and g (mean Earth radius; g as usually rounded)
+  radius: "6371 km"
+  gravity: "9.81 m/s^2"
