@@ -1,0 +1,43 @@
+# Two commands for a fresh clone (see README): `make book` and `make test`.
+# Both create the virtual environment if it is missing and install the exact
+# pins of requirements.txt into it.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-$(shell cat requirements.txt pyproject.toml | sha256sum | cut -c1-12)
+JB_FLAGS := -W -n --keep-going
+
+.PHONY: book test env notebooks codegen bench pdf clean
+
+env: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	rm -f $(VENV)/.installed-* && touch $@
+
+## book: execute every notebook and write the HTML to _build/html
+book: $(STAMP)
+	$(BIN)/jupyter-book build . --builder html $(JB_FLAGS)
+
+## test: build the book, then unit tests, nbval (strict) and the built-HTML checks
+test: book
+	$(BIN)/python -m pytest tests notebooks --nbval --nbval-sanitize-with tests/nbval_sanitize.cfg -p no:cacheprovider
+
+## notebooks: re-execute the notebooks in place (refresh their stored outputs)
+notebooks: $(STAMP)
+	$(BIN)/python tools/execute_notebooks.py notebooks/*.ipynb
+
+## codegen: regenerate derivations/generated_bounds.py from the derivation
+codegen: $(STAMP)
+	$(BIN)/python -m derivations.codegen
+
+## bench: benchmarks (not tests): build times, generated code speed, simulation
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_build.py
+	$(BIN)/python benchmarks/bench_codegen.py
+	$(BIN)/python benchmarks/bench_strapdown.py
+
+clean:
+	rm -rf _build .jupyter_cache

@@ -1,0 +1,88 @@
+# Jupyter Book 1.x (Sphinx) configuration. The book is built from the
+# repository root: `make book` (jupyter-book build . -W -n --keep-going).
+title: "Inertial-sensor requirements for an integrated INS/GNSS navigator"
+author: "The book's authors"
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - _build
+  - tests
+  - benchmarks
+  - tools
+  - .ci
+  - README.md
+  - "**.ipynb_checkpoints"
+
+execute:
+  # every build re-executes every notebook, so the parameter file is always
+  # what the book shows; nbval separately checks the stored outputs
+  execute_notebooks: force
+  timeout: 900
+  allow_errors: false
+  stderr_output: error
+  run_in_temp: false
+
+bibtex_bibfiles:
+  - book/references.bib
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+  myst_dmath_double_inline: true
+
+html:
+  use_issues_button: false
+  use_repository_button: false
+  use_edit_page_button: false
+  use_multitoc_numbering: false
+  comments:
+    hypothesis: false
+    utterances: false
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  jupyterhub_url: ""
+  thebe: false
+  colab_url: ""
+
+latex:
+  latex_engine: xelatex
+  use_jupyterbook_latex: true
+  latex_documents:
+    targetname: book.tex
+
+sphinx:
+  config:
+    nitpicky: true
+    # a failing notebook cell fails the build
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    # math from the bundled MathJax copy (_static/mathjax), never a CDN
+    mathjax_path: mathjax/tex-chtml.js
+    mathjax3_config:
+      loader:
+        load: []
+      options:
+        menuOptions:
+          settings:
+            assistiveMml: false
+            explorer: false
+      tex:
+        tags: none
+    html_static_path:
+      - _static
+    # widgets: no require.js or widget manager from a CDN
+    nb_ipywidgets_js: {}
+    html_theme_options:
+      use_download_button: true
+      use_fullscreen_button: false
+      repository_url: ""
+    bibtex_reference_style: author_year
+    math_eqref_format: "({number})"

@@ -1,0 +1,22 @@
+# Table of contents: one idea per chapter, in the order of the paper.
+format: jb-book
+root: book/intro
+parts:
+  - caption: Foundations
+    chapters:
+      - file: book/notation
+      - file: notebooks/01_error_models
+  - caption: Schuler-loop error theory, eqs. (3)-(8)
+    chapters:
+      - file: notebooks/02_channel_model
+      - file: notebooks/03_solution
+      - file: notebooks/04_levelling
+      - file: notebooks/05_heading_turn
+      - file: notebooks/06_maximum
+  - caption: The specification
+    chapters:
+      - file: notebooks/07_specification
+      - file: notebooks/errata
+  - caption: Back matter
+    chapters:
+      - file: book/bibliography

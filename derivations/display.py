@@ -1,0 +1,68 @@
+"""Small helpers the notebooks use to show and check results.
+
+They keep the notebooks thin: a notebook calls the derivation, shows the
+result with :func:`equation`, and compares it with the paper's printed form
+with :func:`compare`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+from IPython.display import Markdown, Math
+
+
+def equation(lhs, rhs, tag=None) -> Math:
+    """A displayed equation ``lhs = rhs``; ``tag`` prints the paper's number."""
+    lhs_tex = lhs if isinstance(lhs, str) else sp.latex(lhs)
+    rhs_tex = rhs if isinstance(rhs, str) else sp.latex(rhs)
+    suffix = rf" \tag{{{tag}}}" if tag is not None else ""
+    return Math(f"{lhs_tex} = {rhs_tex}{suffix}")
+
+
+def aligned(pairs, tag=None) -> Math:
+    """Several equations aligned at '='."""
+    body = r" \\ ".join(f"{sp.latex(l) if not isinstance(l, str) else l} &= "
+                        f"{sp.latex(r) if not isinstance(r, str) else r}" for l, r in pairs)
+    suffix = rf" \tag{{{tag}}}" if tag is not None else ""
+    return Math(rf"\begin{{aligned}}{body}\end{{aligned}}{suffix}")
+
+
+@dataclass
+class Comparison:
+    """Result of comparing a derived expression with the paper's printed one."""
+
+    name: str
+    equal: bool
+    difference: sp.Expr
+    ratio: sp.Expr | None
+
+    @property
+    def verdict(self) -> str:
+        return "PASS" if self.equal else "FAIL"
+
+    def _repr_markdown_(self) -> str:
+        if self.equal:
+            return f"**{self.name}: PASS**, derived − printed simplifies to 0."
+        extra = f" derived/printed = ${sp.latex(self.ratio)}$." if self.ratio is not None else ""
+        return (f"**{self.name}: FAIL**, derived − printed = ${sp.latex(self.difference)}$."
+                f"{extra} See the errata page.")
+
+    def __repr__(self) -> str:
+        return f"{self.name}: {self.verdict}"
+
+
+def compare(name, derived, printed, assumptions=None) -> Comparison:
+    """``simplify(derived − printed) == 0``, optionally after substitutions."""
+    subs = assumptions or {}
+    d = sp.sympify(derived).subs(subs)
+    p = sp.sympify(printed).subs(subs)
+    diff = sp.simplify(d - p)
+    ratio = None
+    if diff != 0 and p != 0:
+        ratio = sp.simplify(d / p)
+    return Comparison(name, diff == 0, diff, ratio)
+
+
+def md(text: str) -> Markdown:
+    return Markdown(text)
