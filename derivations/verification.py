@@ -1,3 +1,360 @@
-"""Placeholder replaced below."""
-def json_extra(p):
-    return {}
+"""Verification of every published bound by two independent checks.
+
+For each of the six rows of Tables 1-2 the book's bound (``spec.bound(key, P)``,
+at the parameter file's horizon) is checked twice:
+
+1. :func:`linear_check` — the **linear model, numerically**: the Schuler
+   channel's right-hand sides, lambdified from
+   :func:`derivations.channel.kinematic_model` (not retyped), are integrated
+   with :func:`scipy.integrate.solve_ivp` (DOP853, rtol 1e-10) under the row's
+   forcing (drift rate √2·b; tilt step Δα left by the manoeuvre, from a
+   levelling-balanced state; velocity step δk·dV), and compared with the
+   closed form ``bounds.rows()[key].response``. The forcing is recomputed
+   here from the manoeuvre models of :mod:`derivations.turn` and
+   :mod:`derivations.sensor_models`, so the check covers dsolve, the
+   integration of δv and the simplifications of :mod:`derivations.bounds`.
+
+2. :func:`strapdown_check` — the **full nonlinear strapdown simulation** of
+   :mod:`derivations.strapdown` (pyins): every axis of the row at the bound,
+   the worst combination of signs (found by superposition of the single-axis
+   runs), then one *combined* run with all axes injected at once with those
+   signs. The reported ratio is the combined run's peak horizontal error over
+   δr (the superposed peak is reported as well). Flight parameters (speed,
+   altitude, latitude, roll rate, acceleration, bank, dV, outage, δr) come
+   from the parameter file.
+
+Turn angle
+----------
+The tables are derived for the 180° heading turn (the worst case), and
+``spec.bound`` is that 180° bound whatever ``P.turn_angle`` says. The
+verification of the table therefore always flies a **180° turn**, even when
+the parameter file's ``turn_angle`` differs (``delta_psi`` below can override
+it for other experiments).
+
+Windows
+-------
+* gyro drift: [0, outage] of straight flight from the loss of GNSS;
+* ``horizon="worst"``: the whole flight up to the end of the manoeuvre
+  + T_S/2 + 120 s (the Schuler peak after the manoeuvre);
+* ``horizon="outage"``: up to the end of the manoeuvre + outage.
+
+Nothing here prints; pyins' pandas warnings are silenced inside the
+simulation calls, so the command line's JSON and the notebooks stay clean.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import pandas as pd
+import sympy as sp
+
+from . import spec
+from . import symbols as S
+from .params import Parameters
+
+ROW_KEYS = spec.ROW_KEYS
+#: spec key -> row number of :data:`derivations.strapdown.ROWS`
+STRAPDOWN_ROW = {"gyro.drift": 1, "gyro.scale_factor": 2, "gyro.misalignment": 3,
+                 "accel.bias": 4, "accel.scale_factor": 5, "accel.misalignment": 6}
+#: the turn the tables are derived for (and verified with)
+TABLE_TURN = np.pi
+MARGIN = 120.0
+DEFAULT_DT = 0.1
+RTOL = 1e-10
+
+
+# --------------------------------------------------------------------------
+# 1. the linear model, numerically
+# --------------------------------------------------------------------------
+
+@dataclass
+class LinearCheck:
+    key: str
+    bound: float                 # b [SI]
+    forcing: dict                # v0 [m/s], alpha_0 [rad], Delta_alpha [rad], delta_a, delta_omega
+    max_abs_diff: float          # max |δr_ode − δr_closed| [m] on the grid
+    peak: float                  # max |δr_closed| on the grid [m]
+    series: pd.DataFrame         # time [s] -> closed, ode [m] (|δr|)
+
+    @property
+    def relative_diff(self) -> float:
+        return self.max_abs_diff / self.peak
+
+
+@lru_cache(maxsize=None)
+def _rhs():
+    """d/dt (δv, α, δr) as a numpy function, lambdified from the derived model."""
+    from .channel import kinematic_model
+    dv_rate, alpha_rate = kinematic_model()
+    V, A = sp.symbols("V A", real=True)
+    state = {S.dv(S.t): V, S.alpha(S.t): A}
+    f = sp.lambdify((V, A, S.da, S.dw, S.R, S.g),
+                    [dv_rate.subs(state), alpha_rate.subs(state), V], "numpy")
+    return f
+
+
+@lru_cache(maxsize=None)
+def forcing_per_unit(key: str):
+    """The row's forcing of the channel per unit error magnitude, as SymPy.
+
+    Recomputed from the manoeuvre models (as :mod:`derivations.bounds` does):
+    returns ``(kind, coefficient)`` with kind ``'drift'`` (δω = c·b),
+    ``'tilt'`` (Δα = c·b) or ``'velocity'`` (δv(0) = c·b); ``c`` may contain
+    γ, g and dV. 180° turn.
+    """
+    from .bounds import horizontal_amplitude
+    from .sensor_models import error_lines
+    from .turn import manoeuvre_tilt, residual_after_heading_change, worst_case_norm
+    b = S.bound
+    if key == "gyro.drift":
+        return "drift", horizontal_amplitude()[1] / b
+    if key in ("gyro.scale_factor", "gyro.misalignment"):
+        kind = key.split(".")[1]
+        return "tilt", worst_case_norm(list(manoeuvre_tilt(kind, sp.pi).values()))
+    if key in ("accel.bias", "accel.misalignment"):
+        errs = S.accel_bias if key == "accel.bias" else S.accel_mis
+        _, mag2 = residual_after_heading_change(sp.pi)
+        keep = set(errs.values())
+        others = {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_scale.values())
+                  + list(S.accel_mis.values()) if s not in keep}
+        mag2 = mag2.subs(others)
+        amp = sp.sqrt(sp.factor(mag2)).subs({s: b for s in mag2.free_symbols & keep})
+        return "tilt", sp.simplify(amp / S.g / b)
+    if key == "accel.scale_factor":
+        line_x = error_lines("accel")["X"]
+        c = sp.Abs(sp.diff(line_x, S.a["X"]) * S.dV).subs(
+            {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_mis.values())})
+        c = c.subs(S.accel_scale["X"], b)
+        return "velocity", sp.simplify(c / b)
+    raise KeyError(key)
+
+
+def _num(expr, p: Parameters, extra=None):
+    vals = {S.R: p.radius, S.g: p.gravity, S.gamma: p.bank, S.dV: abs(p.delta_v),
+            S.t_out: p.outage}
+    vals.update(extra or {})
+    return sp.sympify(expr).subs(vals)
+
+
+def linear_check(key: str, p: Parameters, bound: float | None = None,
+                 points: int = 1201, alpha_0: float = 1e-4, rtol: float = RTOL
+                 ) -> LinearCheck:
+    """Integrate the linear channel with the row's forcing and compare.
+
+    The ODE is integrated with ``solve_ivp`` (DOP853, ``rtol``) over one
+    Schuler period (or the outage, if longer) from the manoeuvre (t = 0).
+    Tilt-step rows start from a levelling-balanced state with an arbitrary
+    initial tilt ``alpha_0`` (δa = g·α0), which the closed form must not
+    depend on. Returns the maximum absolute difference of δr and both series
+    (|δr|, metres).
+    """
+    from scipy.integrate import solve_ivp
+
+    from .bounds import rows
+    b = spec.bound(key, p) if bound is None else float(bound)
+    kind, coef = forcing_per_unit(key)
+    c = float(_num(coef, p))
+    g, R = p.gravity, p.radius
+    if kind == "drift":
+        y0, da, dw = [0.0, 0.0, 0.0], 0.0, c * b
+        forcing = {"delta_omega": c * b}
+    elif kind == "tilt":
+        y0, da, dw = [0.0, alpha_0 + c * b, 0.0], g * alpha_0, 0.0
+        forcing = {"alpha_0": alpha_0, "Delta_alpha": c * b, "delta_a": g * alpha_0}
+    else:
+        y0, da, dw = [c * b, 0.0, 0.0], 0.0, 0.0
+        forcing = {"v0": c * b}
+    f = _rhs()
+    t_end = max(p.schuler_period, p.outage)
+    ts = np.linspace(0.0, t_end, points)
+    sol = solve_ivp(lambda t, y: f(y[0], y[1], da, dw, R, g), (0.0, t_end), y0,
+                    method="DOP853", t_eval=ts, rtol=rtol,
+                    atol=[1e-14, 1e-18, 1e-12])
+    if not sol.success:
+        raise RuntimeError(f"{key}: solve_ivp failed: {sol.message}")
+    dr_ode = sol.y[2]
+    closed = sp.lambdify(S.t, _num(rows()[key].response, p, {S.bound: b}), "numpy")
+    dr_closed = np.broadcast_to(np.asarray(closed(ts), dtype=float), ts.shape)
+    # the closed form is oriented to grow positive; match the ODE's sign
+    sign = 1.0 if np.dot(dr_ode, dr_closed) >= 0 else -1.0
+    diff = float(np.max(np.abs(sign * dr_ode - dr_closed)))
+    series = pd.DataFrame({"closed": np.abs(dr_closed), "ode": np.abs(dr_ode)},
+                          index=pd.Index(ts, name="time"))
+    return LinearCheck(key, b, forcing, diff, float(np.max(np.abs(dr_closed))), series)
+
+
+# --------------------------------------------------------------------------
+# 2. the nonlinear strapdown simulation
+# --------------------------------------------------------------------------
+
+@dataclass
+class StrapdownCheck:
+    key: str
+    bound: float                 # magnitude injected on every axis [SI]
+    ratio: float                 # combined run: max |δr| in the window / δr
+    ratio_superposed: float      # worst superposition of single-axis runs / δr
+    peak_time: float             # [s] from the loss of GNSS (combined run)
+    manoeuvre: tuple             # (start, end) [s]; (0, 0) for straight flight
+    window: tuple                # [s]
+    linearity_error: float       # max |combined − superposed| / peak
+    signs: tuple
+    turn_angle: float            # [rad] flown (180° for the table)
+    series: pd.DataFrame         # time [s] -> combined, superposed |δr| [m]
+
+    @property
+    def peak_time_after_manoeuvre(self) -> float:
+        return self.peak_time - self.manoeuvre[1]
+
+
+@lru_cache(maxsize=8)
+def _trajectory(row: int, p: Parameters, dt: float, delta_psi: float):
+    from . import strapdown as sd
+    from .trajectories import schuler_period
+    # long enough for the Schuler peak of pyins' Earth, and for the outage
+    ts = max(schuler_period(p.latitude, p.altitude, d) for d in ("north", "east"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return sd.row_trajectory(
+            row, speed=p.speed, altitude=p.altitude, latitude=p.latitude,
+            roll_rate=p.roll_rate, acceleration=p.acceleration, bank=p.bank,
+            delta_psi=delta_psi, delta_v=p.delta_v, outage=p.outage, dt=dt,
+            t_before=60.0, t_after=max(ts / 2 + MARGIN, p.outage) + 30.0)
+
+
+def _window(key, p, traj):
+    from . import strapdown as sd
+    if key == "gyro.drift":
+        return "outage"
+    if p.horizon == "outage":
+        return (0.0, min(traj.events["manoeuvre_end"] + p.outage, traj.time[-1]))
+    return sd.window_for(traj, "schuler", p.outage, MARGIN)
+
+
+@lru_cache(maxsize=64)
+def _strapdown(key, p, dt, bound, delta_psi):
+    from . import strapdown as sd
+    row = STRAPDOWN_ROW[key]
+    sensor, kind = sd.ROWS[row][:2]
+    traj = _trajectory(row, p, dt, delta_psi)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        wc = sd.worst_case_peak(traj, sensor, kind, bound, _window(key, p, traj),
+                                p.outage, MARGIN, check_linearity=True)
+    t0, t1 = wc.window
+    t = traj.time
+    m = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    comb = np.hypot(*wc.combined.values.T)
+    k = int(np.argmax(comb[m]))
+    series = pd.DataFrame({"combined": comb, "superposed": np.hypot(*wc.series.values.T)},
+                          index=pd.Index(t, name="time"))
+    ev = traj.events
+    return StrapdownCheck(key, bound, float(comb[m][k] / p.delta_r), wc.peak / p.delta_r,
+                          float(t[m][k]),
+                          (ev.get("manoeuvre_start", 0.0), ev.get("manoeuvre_end", 0.0)),
+                          (t0, t1), wc.linearity_error, wc.signs,
+                          delta_psi if row in (2, 3, 4, 6) else 0.0, series)
+
+
+def strapdown_check(key: str, p: Parameters, dt: float = DEFAULT_DT,
+                    bound: float | None = None, delta_psi: float = TABLE_TURN
+                    ) -> StrapdownCheck:
+    """Worst-case strapdown simulation of one row at ``bound`` (default: spec).
+
+    All axes of the row at ``bound`` with the worst signs; trajectories use the
+    parameter file's speed, altitude, latitude, roll rate, acceleration, bank,
+    dV and outage, and the table's **180° turn** (``delta_psi``) regardless of
+    ``p.turn_angle``. Returns :class:`StrapdownCheck` (``ratio`` = peak/δr of
+    the combined run over the bound's window, its time and the series).
+    Results are cached per (key, parameters, dt, bound) within the process.
+    """
+    b = spec.bound(key, p) if bound is None else float(bound)
+    return _strapdown(key, p, float(dt), b, float(delta_psi))
+
+
+# --------------------------------------------------------------------------
+# all rows
+# --------------------------------------------------------------------------
+
+@dataclass
+class RowVerification:
+    key: str
+    paper_bound: float
+    spec_bound: float
+    linear: LinearCheck | None
+    at_spec: StrapdownCheck
+    at_paper: StrapdownCheck
+
+
+def verify_all(p: Parameters, dt: float = DEFAULT_DT, linear: bool = True) -> dict:
+    """Both checks for every row, at the spec bound and (strapdown) the paper's."""
+    out = {}
+    for key in ROW_KEYS:
+        out[key] = RowVerification(
+            key, spec.paper_bound(key, p), spec.bound(key, p),
+            linear_check(key, p) if linear else None,
+            strapdown_check(key, p, dt),
+            strapdown_check(key, p, dt, bound=spec.paper_bound(key, p)))
+    return out
+
+
+def summary_table(results: dict) -> pd.DataFrame:
+    """Paper bound, book bound (display units), peak/δr at both, peak time."""
+    rows = []
+    for key, r in results.items():
+        sensor, error = spec.LABEL[key]
+        rows.append({
+            "sensor": sensor, "error": error,
+            "paper bound": spec.display(key, r.paper_bound),
+            "book bound": spec.display(key, r.spec_bound),
+            "peak/δr at paper bound": round(r.at_paper.ratio, 3),
+            "peak/δr at book bound": round(r.at_spec.ratio, 3),
+            "peak time [min]": round(r.at_spec.peak_time / 60, 1),
+            "after manoeuvre [min]": round(r.at_spec.peak_time_after_manoeuvre / 60, 1),
+        })
+    return pd.DataFrame(rows).set_index(["sensor", "error"])
+
+
+def json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
+    """``{key: {"simulated_peak_ratio": peak/δr}}`` at the spec bound (CLI JSON).
+
+    Strapdown check only (no SymPy), cached per parameter set; prints nothing.
+    """
+    return {key: {"simulated_peak_ratio": strapdown_check(key, p, dt).ratio}
+            for key in ROW_KEYS}
+
+
+def plot_row(r: RowVerification, p: Parameters):
+    """|δr|(t): closed form, solve_ivp and the strapdown run at the book bound.
+
+    The linear model's time is measured from the (instantaneous) manoeuvre;
+    the strapdown run's from the middle of its manoeuvre (the loss of GNSS for
+    the drift). δr is dashed.
+    """
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 3.4))
+    sd = r.at_spec
+    t_ref = 0.5 * (sd.manoeuvre[0] + sd.manoeuvre[1])
+    t1 = sd.window[1]
+    m = (sd.series.index >= t_ref) & (sd.series.index <= t1)
+    ax.plot((sd.series.index[m] - t_ref) / 60, sd.series["combined"].values[m] / 1e3,
+            color="tab:orange", lw=2.5, label="strapdown simulation (pyins)")
+    if r.linear is not None:
+        lin = r.linear.series
+        ml = lin.index <= t1 - t_ref
+        ax.plot(lin.index[ml] / 60, lin["closed"].values[ml] / 1e3, color="tab:blue",
+                lw=1.2, label="closed form")
+        ax.plot(lin.index[ml][::25] / 60, lin["ode"].values[ml][::25] / 1e3, "k.", ms=4,
+                label="solve_ivp")
+    ax.axhline(p.delta_r / 1e3, color="tab:red", ls="--", lw=1, label="δr")
+    if r.key == "gyro.drift":
+        ax.set_xlabel("time since the loss of GNSS [min]")
+    else:
+        ax.set_xlabel("time since the manoeuvre [min]")
+    ax.set_ylabel("|δr| [km]")
+    ax.set_title(f"{r.key} at the book bound {spec.display(r.key, r.spec_bound)}")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,324 @@
+"""Open the built HTML book in headless Chromium and check what a reader sees.
+
+Every page is opened from disk (file:// URLs); every request that is not a
+file:// (or data:/blob:) URL is aborted by a route handler and recorded, so the
+check also proves the book needs nothing from the network. For each page:
+
+* MathJax typeset every equation: each Sphinx math node (``div.math``,
+  ``span.math``) holds an ``mjx-container``, there are at least as many
+  containers as math nodes, no MathJax error node (``mjx-merror``) and no raw
+  TeX (``\\(``, ``\\[``, ``$$``, ``\\begin{``, ``$\\frac``, ``\\sqrt{`` ...)
+  is left in the visible text outside code blocks;
+* every ``<img>`` loaded (``naturalWidth > 0``);
+* no console error and no uncaught page error;
+* no request left the book, and no local file it asked for was missing.
+
+Uses Debian's /usr/bin/chromium through Playwright for Python; it never
+downloads a browser (no ``playwright install``).
+
+Command line (prints one line per page, exit status 1 on any problem)::
+
+    .venv/bin/python tools/browser_check.py [_build/html] [--screenshots DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+# how long one page may take to load and typeset its math (ms)
+PAGE_TIMEOUT_MS = 30_000
+SPEC_PAGE = "notebooks/07_specification.html"
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class PageResult:
+    """What the browser saw on one page; ``problems`` empty means it passed."""
+
+    page: str
+    math_nodes: int = 0
+    mjx_containers: int = 0
+    images: int = 0
+    problems: list[str] = field(default_factory=list)
+    blocked_requests: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+    def summary(self) -> str:
+        state = "ok  " if self.ok else "FAIL"
+        line = (f"{state} {self.page}: {self.math_nodes} math nodes, "
+                f"{self.mjx_containers} mjx-container, {self.images} img")
+        return "\n    ".join([line, *self.problems])
+
+
+def pages_from_toc(html_root: Path, toc: Path = ROOT / "_toc.yml") -> list[str]:
+    """HTML pages (relative to ``html_root``) of the files listed in _toc.yml,
+    in order; falls back to every .html file when there is no toc."""
+    if not toc.exists():
+        return all_pages(html_root)
+    import yaml
+
+    def walk(node):
+        if isinstance(node, dict):
+            for key in ("root", "file"):
+                if isinstance(node.get(key), str):
+                    yield node[key]
+            for value in node.values():
+                if isinstance(value, (list, dict)):
+                    yield from walk(value)
+        elif isinstance(node, list):
+            for item in node:
+                yield from walk(item)
+
+    files = list(dict.fromkeys(walk(yaml.safe_load(toc.read_text()))))
+    return [str(Path(f).with_suffix(".html")) for f in files]
+
+
+def all_pages(html_root: Path) -> list[str]:
+    """Every HTML page of the build except Sphinx's own search/genindex."""
+    skip = {"search.html", "genindex.html"}
+    return sorted(
+        str(p.relative_to(html_root)) for p in html_root.rglob("*.html")
+        if not p.relative_to(html_root).parts[0].startswith("_")
+        and p.name not in skip
+    )
+
+
+# In-page checks, run after MathJax's startup promise settled.
+_CHECK_JS = r"""
+async () => {
+  const out = {problems: []};
+  if (!window.MathJax) {
+    out.problems.push('MathJax is not loaded (no window.MathJax)');
+  } else if (!window.MathJax.startup || !window.MathJax.startup.promise) {
+    out.problems.push('MathJax did not start (no MathJax.startup.promise): '
+                      + 'script missing or failed to load');
+  } else {
+    try { await window.MathJax.startup.promise; }
+    catch (e) { out.problems.push('MathJax typesetting failed: ' + e); }
+  }
+  const nodes = Array.from(document.querySelectorAll('div.math, span.math'));
+  out.mathNodes = nodes.length;
+  out.mjx = document.querySelectorAll('mjx-container').length;
+  const untypeset = nodes.filter(n => !n.querySelector('mjx-container'));
+  for (const n of untypeset.slice(0, 5)) {
+    out.problems.push('math node not typeset: '
+                      + n.textContent.trim().slice(0, 80));
+  }
+  if (untypeset.length > 5) {
+    out.problems.push(`... ${untypeset.length - 5} more math nodes not typeset`);
+  }
+  if (out.mjx < out.mathNodes) {
+    out.problems.push(`${out.mjx} mjx-container for ${out.mathNodes} math nodes`);
+  }
+  for (const e of Array.from(document.querySelectorAll('mjx-merror')).slice(0, 5)) {
+    out.problems.push('MathJax error: ' + (e.getAttribute('data-mjx-error')
+                      || e.textContent).slice(0, 120));
+  }
+  // raw TeX left in the visible text (code blocks may legitimately show TeX)
+  const skip = 'pre, code, script, style, textarea, mjx-container, .highlight, '
+             + 'mjx-assistive-mml';
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  // \( \) \[ \] $$ \begin{, a $ right before a TeX command ($\frac),
+  // or a TeX command taking an argument (\frac{, \sqrt{)
+  const raw = /\\\(|\\\)|\\\[|\\\]|\$\$|\\begin\{|\$\s*\\[A-Za-z]|\\[A-Za-z]+\{/;
+  let n, rawCount = 0;
+  while ((n = walker.nextNode())) {
+    const parent = n.parentElement;
+    if (!parent || parent.closest(skip)) continue;
+    if (raw.test(n.nodeValue)) {
+      if (rawCount < 5) {
+        out.problems.push('raw TeX left in the page: '
+                          + n.nodeValue.trim().slice(0, 80));
+      }
+      rawCount++;
+    }
+  }
+  // images: make lazy ones load, wait for each, then look at naturalWidth
+  const imgs = Array.from(document.images);
+  out.images = imgs.length;
+  for (const img of imgs) img.loading = 'eager';
+  await Promise.all(imgs.map(img => img.complete ? null :
+    new Promise(r => { img.addEventListener('load', r, {once: true});
+                       img.addEventListener('error', r, {once: true});
+                       setTimeout(r, 10000); })));
+  for (const img of imgs) {
+    if (!(img.naturalWidth > 0)) {
+      out.problems.push('image did not load: '
+                        + (img.getAttribute('src') || '').slice(0, 100));
+    }
+  }
+  return out;
+}
+"""
+
+
+def _is_local(url: str) -> bool:
+    return url.startswith(("file://", "data:", "blob:", "about:"))
+
+
+class BookBrowser:
+    """A headless Chromium whose context lets only local URLs through."""
+
+    def __init__(self, executable: str = CHROMIUM):
+        from playwright.sync_api import sync_playwright
+
+        self._pw = sync_playwright().start()
+        try:
+            self.browser = self._pw.chromium.launch(
+                executable_path=executable, args=CHROMIUM_ARGS, headless=True)
+        except Exception:
+            self._pw.stop()
+            raise
+        self.context = self.browser.new_context(
+            viewport={"width": 1280, "height": 900}, device_scale_factor=1)
+        self.context.set_default_timeout(PAGE_TIMEOUT_MS)
+        self.blocked: list[str] = []
+        self.context.route("**/*", self._route)
+
+    def _route(self, route):
+        url = route.request.url
+        if _is_local(url):
+            route.continue_()
+        else:
+            self.blocked.append(url)
+            route.abort("blockedbyclient")
+
+    def close(self) -> None:
+        try:
+            self.context.close()
+            self.browser.close()
+        finally:
+            self._pw.stop()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def check_page(self, html_root: Path, rel: str,
+                   screenshot_dir: Path | None = None,
+                   full_page: bool = True) -> PageResult:
+        result = PageResult(rel)
+        path = (Path(html_root) / rel).resolve()
+        if not path.exists():
+            result.problems.append(f"page missing: {path}")
+            return result
+        console: list[str] = []
+        missing: list[str] = []
+        page = self.context.new_page()
+        page.on("console", lambda m: console.append(m.text)
+                if m.type == "error" else None)
+        page.on("pageerror", lambda e: console.append(f"uncaught: {e}"))
+        page.on("requestfailed", lambda r: missing.append(
+            f"{r.url} ({r.failure})") if _is_local(r.url) else None)
+        start = len(self.blocked)
+        try:
+            page.goto(path.as_uri(), wait_until="load")
+            info = page.evaluate(_CHECK_JS)
+            result.math_nodes = info["mathNodes"]
+            result.mjx_containers = info["mjx"]
+            result.images = info["images"]
+            result.problems += info["problems"]
+            if screenshot_dir is not None:
+                self._screenshots(page, Path(screenshot_dir), path.stem,
+                                  full_page)
+        except Exception as exc:  # a timeout or a crash is a failure too
+            result.problems.append(f"browser error: {exc}")
+        finally:
+            page.close()
+        result.blocked_requests = self.blocked[start:]
+        result.problems += [f"console error: {c[:200]}" for c in console]
+        result.problems += [f"local file failed to load: {m}" for m in missing]
+        result.problems += [f"request left the book (blocked): {u}"
+                            for u in result.blocked_requests]
+        return result
+
+    @staticmethod
+    def _screenshots(page, outdir: Path, stem: str, full_page: bool) -> None:
+        """Screenshots in the light and the dark theme: the full page (when
+        ``full_page``) and one per image (the matplotlib figures)."""
+        outdir.mkdir(parents=True, exist_ok=True)
+        for mode in ("light", "dark"):
+            page.evaluate(
+                """mode => {
+                    try { localStorage.setItem('theme', mode);
+                          localStorage.setItem('mode', mode); } catch (e) {}
+                    document.documentElement.dataset.theme = mode;
+                    document.documentElement.dataset.mode = mode;
+                }""", mode)
+            page.wait_for_timeout(300)
+            if full_page:
+                page.screenshot(path=str(outdir / f"{stem}-{mode}.png"),
+                                full_page=True)
+            figs = page.locator("article img")
+            for i in range(figs.count()):
+                # the image with a margin of the page around it, so the
+                # screenshot shows how it sits on the theme's background
+                box = figs.nth(i).evaluate(
+                    """img => { const r = img.getBoundingClientRect();
+                               return {x: r.left + window.scrollX,
+                                       y: r.top + window.scrollY,
+                                       width: r.width, height: r.height}; }""")
+                if box["width"] < 1:
+                    continue
+                m = 40
+                page.screenshot(
+                    path=str(outdir / f"{stem}-{mode}-fig{i + 1}.png"),
+                    full_page=True,
+                    clip={"x": max(box["x"] - m, 0), "y": max(box["y"] - m, 0),
+                          "width": box["width"] + 2 * m,
+                          "height": box["height"] + 2 * m})
+
+
+def check_book(html_root: Path, pages: list[str] | None = None,
+               screenshot_dir: Path | None = None,
+               screenshot_pages: tuple[str, ...] = (SPEC_PAGE,)
+               ) -> list[PageResult]:
+    html_root = Path(html_root)
+    if pages is None:
+        pages = pages_from_toc(html_root)
+    with BookBrowser() as bb:
+        return [bb.check_page(html_root, rel, screenshot_dir,
+                              full_page=rel in screenshot_pages)
+                for rel in pages]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("html_root", nargs="?", default=str(ROOT / "_build/html"))
+    ap.add_argument("--screenshots", default=str(ROOT / "_build/screenshots"))
+    ap.add_argument("--all", action="store_true",
+                    help="every .html file instead of the pages of _toc.yml")
+    args = ap.parse_args(argv)
+    root = Path(args.html_root)
+    pages = all_pages(root) if args.all else pages_from_toc(root)
+    results = check_book(root, pages, Path(args.screenshots))
+    for r in results:
+        print(r.summary())
+    bad = [r for r in results if not r.ok]
+    print(f"{len(results) - len(bad)} passed, {len(bad)} failed")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
