@@ -16,6 +16,7 @@ parts:
   - caption: The specification
     chapters:
       - file: notebooks/07_specification
+      - file: notebooks/08_verification
       - file: notebooks/errata
   - caption: Back matter
     chapters:

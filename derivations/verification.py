@@ -81,7 +81,7 @@ class LinearCheck:
 
     @property
     def relative_diff(self) -> float:
-        return self.max_abs_diff / self.peak
+        return float(self.max_abs_diff / self.peak)
 
 
 @lru_cache(maxsize=None)
@@ -206,7 +206,7 @@ class StrapdownCheck:
 
     @property
     def peak_time_after_manoeuvre(self) -> float:
-        return self.peak_time - self.manoeuvre[1]
+        return float(self.peak_time - self.manoeuvre[1])
 
 
 @lru_cache(maxsize=8)
@@ -251,10 +251,11 @@ def _strapdown(key, p, dt, bound, delta_psi):
     series = pd.DataFrame({"combined": comb, "superposed": np.hypot(*wc.series.values.T)},
                           index=pd.Index(t, name="time"))
     ev = traj.events
-    return StrapdownCheck(key, bound, float(comb[m][k] / p.delta_r), wc.peak / p.delta_r,
+    return StrapdownCheck(key, bound, float(comb[m][k] / p.delta_r), float(wc.peak / p.delta_r),
                           float(t[m][k]),
-                          (ev.get("manoeuvre_start", 0.0), ev.get("manoeuvre_end", 0.0)),
-                          (t0, t1), wc.linearity_error, wc.signs,
+                          (float(ev.get("manoeuvre_start", 0.0)), float(ev.get("manoeuvre_end", 0.0))),
+                          (float(t0), float(t1)), float(wc.linearity_error),
+                          tuple(float(x) for x in wc.signs),
                           delta_psi if row in (2, 3, 4, 6) else 0.0, series)
 
 

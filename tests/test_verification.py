@@ -1,0 +1,82 @@
+"""Tests of derivations.verification: every published bound, two checks.
+
+The strapdown runs use a 0.5 s step (2 Hz increments), which changes the
+peak ratios by < 1e-4 against the book's 0.1 s (the increment sensors are
+exact integrals of the trajectory); the full Schuler window is kept, since
+shortening it would cut off the peak the bound is about.
+"""
+import os
+import subprocess
+import sys
+import json
+
+import pytest
+
+try:
+    from derivations import params, spec, verification as V
+except ImportError:  # running without the repo root on sys.path
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    from derivations import params, spec, verification as V
+
+DT = 0.5
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+@pytest.fixture(scope="module")
+def P():
+    return params.load(os.path.join(ROOT, "parameters.yml"))
+
+
+@pytest.mark.parametrize("key", spec.ROW_KEYS)
+def test_strapdown_at_spec_bound_reaches_delta_r(P, key):
+    s = V.strapdown_check(key, P, dt=DT)
+    assert s.bound == spec.bound(key, P)
+    assert 0.95 <= s.ratio <= 1.05, (key, s.ratio)
+    # the combined (all axes at once) run agrees with the superposition
+    assert abs(s.ratio - s.ratio_superposed) < 0.02
+    lo, hi = s.window
+    assert lo <= s.peak_time <= hi
+
+
+@pytest.mark.parametrize("key", spec.ROW_KEYS)
+def test_linear_model_matches_closed_form(P, key):
+    c = V.linear_check(key, P)
+    assert c.relative_diff < 1e-6, (key, c.relative_diff)
+    # the curves are not trivially zero: the peak is of the order of δr
+    assert 0.5 * P.delta_r < c.peak
+
+
+def test_paper_gyro_scale_factor_bound_exceeds_delta_r(P):
+    """A finding: the paper's printed gyro scale-factor bound is unsafe."""
+    key = "gyro.scale_factor"
+    s = V.strapdown_check(key, P, dt=DT, bound=spec.paper_bound(key, P))
+    assert s.ratio > 1.05
+    # and it is the mechanism the book models: the ratio is book/paper⁻¹
+    assert s.ratio == pytest.approx(spec.paper_bound(key, P) / spec.bound(key, P), rel=0.02)
+
+
+def test_strapdown_flies_the_table_turn_whatever_the_file_says(P):
+    q = P.with_overrides(turn_angle="90 deg")
+    s = V.strapdown_check("accel.bias", q, dt=DT)
+    assert s.turn_angle == pytest.approx(V.TABLE_TURN)
+    assert s.ratio == pytest.approx(V.strapdown_check("accel.bias", P, dt=DT).ratio)
+
+
+def test_json_extra_shape(P):
+    extra = V.json_extra(P, dt=DT)
+    assert set(extra) == set(spec.ROW_KEYS)
+    for v in extra.values():
+        assert set(v) == {"simulated_peak_ratio"}
+        assert isinstance(v["simulated_peak_ratio"], float)
+        assert 0.95 <= v["simulated_peak_ratio"] <= 1.05
+
+
+def test_cli_json_stays_clean():
+    """The CLI's JSON carries the simulated ratio and nothing else on stdout."""
+    out = subprocess.run([sys.executable, "-m", "derivations", "table", "--format", "json"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stderr == ""
+    data = json.loads(out.stdout)
+    for key in spec.ROW_KEYS:
+        assert 0.95 <= data["bounds"][key]["simulated_peak_ratio"] <= 1.05
