@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-$(shell cat requirements.txt pyproject.toml | sha256sum | cut -c1-12)
 JB_FLAGS := -W -n --keep-going
 
-.PHONY: book test env notebooks codegen bench pdf clean
+.PHONY: book test env sysdeps notebooks codegen bench pdf clean
 
 env: $(STAMP)
 
@@ -21,8 +21,17 @@ $(STAMP): requirements.txt pyproject.toml
 book: $(STAMP)
 	$(BIN)/jupyter-book build . --builder html $(JB_FLAGS)
 
-## test: build the book, then unit tests, nbval (strict) and the built-HTML checks
-test: book
+## sysdeps: Debian packages for the PDF (TeX Live, fonts) and the browser test (chromium)
+sysdeps:
+	bash tools/install_system_deps.sh
+
+## pdf: the whole book through xelatex: _build/latex/book.pdf (+ copy in _build/html/_static/)
+pdf: $(STAMP) sysdeps
+	bash tools/build_pdf.sh
+
+## test: build the HTML and the PDF, then unit tests, nbval (strict), built-HTML
+## checks and the headless-browser test of every page
+test: book pdf
 	$(BIN)/python -m pytest tests notebooks --nbval --nbval-sanitize-with tests/nbval_sanitize.cfg -p no:cacheprovider
 
 ## notebooks: re-execute the notebooks in place (refresh their stored outputs)

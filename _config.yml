@@ -54,7 +54,8 @@ launch_buttons:
 
 latex:
   latex_engine: xelatex
-  use_jupyterbook_latex: true
+  # plain Sphinx LaTeX: jupyterBook.cls needs bbm.sty (1.4 GB of TeX fonts)
+  use_jupyterbook_latex: false
   latex_documents:
     targetname: book.tex
 
@@ -64,7 +65,9 @@ sphinx:
     # a failing notebook cell fails the build
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
-    # math from the bundled MathJax copy (_static/mathjax), never a CDN
+    # math from the bundled MathJax copy (_vendor/mathjax, copied to
+    # _build/html/_static/mathjax), never a CDN. Not under a root _static/:
+    # Jupyter Book adds every .js found there as a <script> on every page.
     mathjax_path: mathjax/tex-chtml.js
     mathjax3_config:
       loader:
@@ -77,9 +80,14 @@ sphinx:
       tex:
         tags: none
     html_static_path:
-      - _static
+      - _vendor
+    # the theme's colour mode on a first visit (else a console error)
+    html_context:
+      default_mode: light
     # widgets: no require.js or widget manager from a CDN
     nb_ipywidgets_js: {}
+    # markdown outputs (tables with math) are parsed as MyST, math included
+    nb_render_markdown_format: myst
     html_theme_options:
       use_download_button: true
       use_fullscreen_button: false

@@ -17,6 +17,8 @@ parts:
     chapters:
       - file: notebooks/07_specification
       - file: notebooks/08_verification
+      - file: notebooks/09_budget
+      - file: notebooks/10_products
       - file: notebooks/errata
   - caption: Back matter
     chapters:

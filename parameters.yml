@@ -35,3 +35,18 @@ earth:
   # the one-channel model's R and g (mean Earth radius; g as usually rounded)
   radius: "6371 km"
   gravity: "9.81 m/s^2"
+
+allocation:
+  # how the one budget delta_r is shared when all six errors are present at
+  # once (chapter "Error budget"): "equal" gives each error the same RSS share
+  # delta_r/sqrt(6); "weighted" gives shares proportional to the weights below
+  # (normalised so that the squared shares add up to 1). Weights are plain
+  # positive numbers, one for each row of the table.
+  method: equal
+  weights:
+    gyro.drift: 2
+    gyro.scale_factor: 1
+    gyro.misalignment: 1
+    accel.bias: 1
+    accel.scale_factor: 1
+    accel.misalignment: 1

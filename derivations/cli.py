@@ -35,6 +35,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--delta-v", help='speed change, e.g. "200 m/s"')
     t.add_argument("--horizon", help="worst | outage")
     t.add_argument("--format", default="md", help="md | csv | json")
+    t.add_argument("--allocation", help="equal | weighted: error-budget allocation of the JSON "
+                   "'allocated' field (default: the parameter file's allocation.method, else equal)")
     return parser
 
 
@@ -63,12 +65,18 @@ def run(argv=None) -> int:
         raise _UsageError(f"--format: {args.format!r} is not allowed; use md, csv or json")
     if args.horizon is not None and args.horizon not in P.HORIZONS:
         raise _UsageError(f"--horizon: {args.horizon!r} is not allowed; use worst or outage")
+    if args.allocation is not None and args.allocation not in P.ALLOCATION_METHODS:
+        raise _UsageError(f"--allocation: {args.allocation!r} is not allowed; use equal or weighted")
     p = P.load(args.params)
     p = p.with_overrides(delta_r=args.delta_r, outage=args.outage, bank=args.bank,
-                         delta_v=args.delta_v, horizon=args.horizon)
+                         delta_v=args.delta_v, horizon=args.horizon,
+                         allocation_method=args.allocation)
     if args.format == "json":
-        from . import verification
-        print(json.dumps(spec.as_json(p, verification.json_extra(p)), indent=2, ensure_ascii=False))
+        from . import budget, verification
+        extra = verification.json_extra(p)
+        for key, more in budget.json_extra(p).items():
+            extra.setdefault(key, {}).update(more)
+        print(json.dumps(spec.as_json(p, extra), indent=2, ensure_ascii=False))
     elif args.format == "csv":
         print(_csv(spec.table(p)))
     else:

@@ -22,7 +22,9 @@ def equation(lhs, rhs, tag=None) -> Math:
 
 def aligned(pairs, tag=None) -> Math:
     """Several equations aligned at '='."""
-    body = r" \\ ".join(f"{sp.latex(l) if not isinstance(l, str) else l} &= "
+    # rows are separated by \cr, not \\: Sphinx wraps any math containing
+    # \\ in a split environment, where MathJax refuses \tag
+    body = r" \cr ".join(f"{sp.latex(l) if not isinstance(l, str) else l} &= "
                         f"{sp.latex(r) if not isinstance(r, str) else r}" for l, r in pairs)
     suffix = rf" \tag{{{tag}}}" if tag is not None else ""
     return Math(rf"\begin{{aligned}}{body}\end{{aligned}}{suffix}")

@@ -70,6 +70,11 @@ SPEC = {
 }
 HORIZONS = ("worst", "outage")
 SECTIONS = {"requirement", "manoeuvres", "flight", "earth"}
+#: the optional ``allocation`` section (error-budget allocation, chapter 9)
+OPTIONAL_SECTIONS = {"allocation"}
+ALLOCATION_METHODS = ("equal", "weighted")
+ALLOCATION_KEYS = ("gyro.drift", "gyro.scale_factor", "gyro.misalignment",
+                   "accel.bias", "accel.scale_factor", "accel.misalignment")
 
 
 @dataclass(frozen=True)
@@ -90,6 +95,10 @@ class Parameters:
     gravity: float
     horizon: str = "worst"
     source: str = ""
+    #: error-budget allocation: "equal" or "weighted" (optional section)
+    allocation_method: str = "equal"
+    #: ((row key, weight), ...) in ALLOCATION_KEYS order; () if not given
+    allocation_weights: tuple = ()
 
     @property
     def schuler_period(self) -> float:
@@ -104,6 +113,15 @@ class Parameters:
                 continue
             if key == "horizon":
                 new[key] = _horizon(value, "horizon")
+                continue
+            if key == "allocation_method":
+                new[key] = _allocation_method(value, "allocation.method")
+                if new[key] == "weighted" and not self.allocation_weights:
+                    raise ParameterError("allocation.weights: missing (the weighted allocation needs "
+                                         f"a weight for each of {', '.join(ALLOCATION_KEYS)})")
+                continue
+            if key == "allocation_weights":
+                new[key] = _allocation_weights(value)
                 continue
             if key not in SPEC:
                 raise ParameterError(f"{key}: unknown parameter (allowed: {', '.join(SPEC)})")
@@ -152,6 +170,45 @@ def _horizon(value, where):
     return value
 
 
+def _allocation_method(value, where):
+    if value not in ALLOCATION_METHODS:
+        raise ParameterError(f"{where}: {value!r} is not allowed; use one of {', '.join(ALLOCATION_METHODS)}")
+    return value
+
+
+def _allocation_weights(body) -> tuple:
+    """Validate ``allocation.weights``: all six row keys, positive finite numbers."""
+    where = "allocation.weights"
+    if not isinstance(body, dict):
+        raise ParameterError(f"{where}: must be a mapping of the six row keys to weights")
+    for key in body:
+        if key not in ALLOCATION_KEYS:
+            raise ParameterError(f"{where}.{key}: unknown row (allowed: {', '.join(ALLOCATION_KEYS)})")
+    out = []
+    for key in ALLOCATION_KEYS:
+        if key not in body:
+            raise ParameterError(f"{where}.{key}: missing (weights need all six rows: {', '.join(ALLOCATION_KEYS)})")
+        w = body[key]
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or w <= 0:
+            raise ParameterError(f"{where}.{key}: {w!r} is not allowed; a weight is a positive finite number")
+        out.append((key, float(w)))
+    return tuple(out)
+
+
+def _allocation(body) -> dict:
+    if not isinstance(body, dict):
+        raise ParameterError("allocation: must be a mapping with method and weights")
+    for key in body:
+        if key not in ("method", "weights"):
+            raise ParameterError(f"allocation.{key}: unknown field (allowed: method, weights)")
+    method = _allocation_method(body.get("method", "equal"), "allocation.method")
+    weights = _allocation_weights(body["weights"]) if body.get("weights") is not None else ()
+    if method == "weighted" and not weights:
+        raise ParameterError("allocation.weights: missing (the weighted allocation needs "
+                             f"a weight for each of {', '.join(ALLOCATION_KEYS)})")
+    return {"allocation_method": method, "allocation_weights": weights}
+
+
 def parameter_file() -> Path:
     """The file in force: $DERIVATIONS_PARAMETERS or ``parameters.yml``."""
     return Path(os.environ.get(ENV_VAR) or DEFAULT_FILE)
@@ -171,11 +228,15 @@ def load(path=None) -> Parameters:
     if not isinstance(raw, dict):
         raise ParameterError(f"parameter file {path}: must be a mapping of sections {sorted(SECTIONS)}")
     for section in raw:
-        if section not in SECTIONS:
-            raise ParameterError(f"{section}: unknown section (allowed: {', '.join(sorted(SECTIONS))})")
+        if section not in SECTIONS | OPTIONAL_SECTIONS:
+            raise ParameterError(f"{section}: unknown section (allowed: "
+                                 f"{', '.join(sorted(SECTIONS | OPTIONAL_SECTIONS))})")
     values = {}
     horizon = "worst"
+    allocation = _allocation(raw["allocation"]) if "allocation" in raw else {}
     for section, body in raw.items():
+        if section in OPTIONAL_SECTIONS:
+            continue
         if not isinstance(body, dict):
             raise ParameterError(f"{section}: must be a mapping of fields")
         for key, text in body.items():
@@ -192,4 +253,4 @@ def load(path=None) -> Parameters:
     missing = [f"{SPEC[k][0]}.{k}" for k in SPEC if k not in values]
     if missing:
         raise ParameterError(f"{missing[0]}: missing (every field of {', '.join(sorted(SECTIONS))} is required)")
-    return Parameters(**values, horizon=horizon, source=str(path))
+    return Parameters(**values, horizon=horizon, source=str(path), **allocation)

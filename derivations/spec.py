@@ -112,7 +112,13 @@ def table(p: Parameters) -> list[Entry]:
 
 
 def as_json(p: Parameters, extra: dict | None = None) -> dict:
-    """The stable JSON interface of ``python -m derivations table``."""
+    """The stable JSON interface of ``python -m derivations table``.
+
+    ``extra`` adds per-row fields, e.g. ``"simulated_peak_ratio"``
+    (:func:`derivations.verification.json_extra`) and ``"allocated"``, the
+    recommended bound of the error-budget allocation, SI
+    (:func:`derivations.budget.json_extra`).
+    """
     bounds = {}
     for e in table(p):
         bounds[e.key] = {"si_unit": e.si_unit, "paper": e.paper, "spec": e.spec,

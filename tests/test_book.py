@@ -41,7 +41,7 @@ def test_pages_use_the_bundled_mathjax():
 
 def test_checker_catches_a_cdn_script(tmp_path):
     html = tmp_path / "html"
-    shutil.copytree(ROOT / "_static", html / "_static")
+    shutil.copytree(ROOT / "_vendor", html / "_static")
     (html / "book").mkdir()
     for page in check_html.toc_pages(ROOT / "_toc.yml"):
         (html / f"{page}.html").parent.mkdir(parents=True, exist_ok=True)
@@ -89,7 +89,7 @@ def test_a_raising_cell_fails_the_book_build(tmp_path):
     cfg = (ROOT / "_config.yml").read_text(encoding="utf-8")
     (book / "_config.yml").write_text(cfg.replace("book/references.bib", "refs.bib"))
     (book / "refs.bib").write_text("@misc{x, title={x}, year={2026}, author={A}}\n")
-    shutil.copytree(ROOT / "_static", book / "_static")
+    shutil.copytree(ROOT / "_vendor", book / "_vendor")
     (book / "_toc.yml").write_text("format: jb-book\nroot: index\nchapters:\n  - file: bad\n")
     (book / "index.md").write_text("# Index\n\n```{bibliography}\n:all:\n```\n")
     nb = nbformat.v4.new_notebook()

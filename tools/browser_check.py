@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +46,18 @@ PAGE_TIMEOUT_MS = 30_000
 SPEC_PAGE = "notebooks/07_specification.html"
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# Console errors that are known, understood and harmless; each must say why.
+# Keep this list short: every other console error fails the page.
+KNOWN_CONSOLE_ERRORS = [
+    # sphinx-thebe 0.3.1 adds its inline config script with
+    # app.add_js_file(None, body=...) after Builder.init(); Sphinx 7.4 then
+    # adds it once more from the registry in prepare_writing() (None vs ''
+    # defeats the de-duplication), so every page declares the consts twice.
+    # The second copy fails to parse and does nothing; thebe is off anyway.
+    re.compile(r"^uncaught: (SyntaxError: )?Identifier 'THEBE_JS_URL' "
+               r"has already been declared$"),
+]
 
 
 @dataclass
@@ -106,7 +119,11 @@ def all_pages(html_root: Path) -> list[str]:
 _CHECK_JS = r"""
 async () => {
   const out = {problems: []};
-  if (!window.MathJax) {
+  // Sphinx loads MathJax only on pages with math: require it only there
+  const hasMath = document.querySelector('div.math, span.math') !== null;
+  if (!hasMath) {
+    // nothing to typeset
+  } else if (!window.MathJax) {
     out.problems.push('MathJax is not loaded (no window.MathJax)');
   } else if (!window.MathJax.startup || !window.MathJax.startup.promise) {
     out.problems.push('MathJax did not start (no MathJax.startup.promise): '
@@ -247,7 +264,8 @@ class BookBrowser:
         finally:
             page.close()
         result.blocked_requests = self.blocked[start:]
-        result.problems += [f"console error: {c[:200]}" for c in console]
+        result.problems += [f"console error: {c[:200]}" for c in console
+                            if not any(k.search(c) for k in KNOWN_CONSOLE_ERRORS)]
         result.problems += [f"local file failed to load: {m}" for m in missing]
         result.problems += [f"request left the book (blocked): {u}"
                             for u in result.blocked_requests]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Re-vendor MathJax into _static/mathjax from the npm registry (run by hand; the
+# Re-vendor MathJax into _vendor/mathjax from the npm registry (run by hand; the
 # build never fetches anything). Checks the tarball against the recorded sha256.
 set -euo pipefail
 version=3.2.2
@@ -10,7 +10,7 @@ trap 'rm -rf "$tmp"' EXIT
 (cd "$tmp" && npm pack "mathjax@$version" >/dev/null)
 echo "$sha  $tmp/mathjax-$version.tgz" | sha256sum -c -
 tar -xzf "$tmp/mathjax-$version.tgz" -C "$tmp"
-dst="$here/_static/mathjax"
+dst="$here/_vendor/mathjax"
 rm -rf "$dst/tex-chtml.js" "$dst/input" "$dst/output"
 mkdir -p "$dst/input/tex" "$dst/output/chtml/fonts"
 cp "$tmp/package/es5/tex-chtml.js" "$tmp/package/LICENSE" "$dst/"

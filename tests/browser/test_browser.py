@@ -1,0 +1,201 @@
+"""The built HTML book as a reader's browser shows it (headless Chromium,
+file:// URLs, every request outside the book aborted).
+
+Per page of _toc.yml: MathJax typeset every equation, every image loaded, no
+console error, no request left the book. Then screenshots of the
+specification page in the light and the dark theme. Then the checker itself:
+a built page is copied and broken on purpose (MathJax removed, a TeX error,
+an outside request, a missing image) and the checker must report each.
+
+Skips with the reason when _build/html, Playwright or /usr/bin/chromium is
+missing. See tools/browser_check.py (also a command line).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+HTML = Path(os.environ.get("BOOK_HTML", ROOT / "_build" / "html"))
+SCREENSHOTS = Path(os.environ.get("BOOK_SCREENSHOTS", ROOT / "_build" / "screenshots"))
+SPEC = "notebooks/07_specification.html"
+
+
+def _toc_pages() -> list[str]:
+    def walk(node):
+        if isinstance(node, dict):
+            for key in ("root", "file"):
+                if isinstance(node.get(key), str):
+                    yield node[key]
+            for value in node.values():
+                if isinstance(value, (dict, list)):
+                    yield from walk(value)
+        elif isinstance(node, list):
+            for item in node:
+                yield from walk(item)
+
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    return [str(Path(f).with_suffix(".html")) for f in dict.fromkeys(walk(toc))]
+
+
+PAGES = _toc_pages()
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_page_renders(book_results, page):
+    r = book_results[page]
+    assert r.ok, f"{page}:\n  " + "\n  ".join(r.problems)
+
+
+def test_every_toc_page_was_built(book_results):
+    missing = [p for p in PAGES if not (HTML / p).exists()]
+    assert not missing
+
+
+def test_book_has_math_and_figures(book_results):
+    """Guard against a checker that passes because it saw nothing."""
+    assert sum(r.math_nodes for r in book_results.values()) > 0
+    assert sum(r.images for r in book_results.values()) > 0
+
+
+def test_pdf_download_link(book_results):
+    """When tools/build_pdf.sh has put the PDF beside the HTML, the book's
+    first page links to it."""
+    pdf = HTML / "_static" / "book.pdf"
+    if not pdf.exists():
+        pytest.skip("no _build/html/_static/book.pdf (run `make pdf`)")
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    intro = (HTML / PAGES[0]).read_text(encoding="utf-8")
+    hrefs = re.findall(r'href="([^"#?]*book\.pdf)"', intro)
+    assert hrefs, f"{PAGES[0]} has no link to the PDF"
+    for href in hrefs:
+        assert ((HTML / PAGES[0]).parent / href).resolve() == pdf.resolve()
+
+
+def _mean_brightness(path: Path) -> float:
+    from PIL import Image, ImageStat
+
+    with Image.open(path) as im:
+        return ImageStat.Stat(im.convert("L")).mean[0]
+
+
+def test_specification_screenshots_light_and_dark(book_results):
+    light = SCREENSHOTS / "07_specification-light.png"
+    dark = SCREENSHOTS / "07_specification-dark.png"
+    assert light.stat().st_size > 10_000 and dark.stat().st_size > 10_000
+    # the dark theme really switched: the page is much darker overall
+    assert _mean_brightness(dark) < _mean_brightness(light) - 60
+
+
+def test_figures_keep_a_light_background_in_dark_mode(book_results):
+    """The figures are drawn on white; in the dark theme they must stay light
+    panels (dark axes and labels on a light background), not turn dark."""
+    shots = sorted(SCREENSHOTS.glob("*-dark-fig*.png"))
+    if not shots:
+        pytest.skip("no figure in the book")
+    from PIL import Image, ImageStat
+
+    for shot in shots:
+        with Image.open(shot) as im:
+            w, h = im.size
+            inner = im.convert("L").crop((45, 45, w - 45, h - 45))
+            assert ImageStat.Stat(inner).median[0] > 150, shot.name
+
+
+# ---- the checker catches what it is there to catch -----------------------
+
+def _page_with_math_and_images() -> str:
+    best = None
+    for page in PAGES:
+        text = (HTML / page).read_text(encoding="utf-8")
+        has_math = 'class="math' in text or re.search(r'class="[^"]*\bmath\b', text)
+        if has_math and "<img" in text:
+            return page
+        if has_math and best is None:
+            best = page
+    if best is None:
+        pytest.skip("no page with math to corrupt")
+    return best
+
+
+def _copy_page(tmp_path: Path, page: str, edit) -> tuple[Path, str]:
+    """Copy one built page to tmp_path/html/<page>, with every other
+    top-level entry of _build/html (the _static, _images ... it links to)
+    symlinked beside it, and apply ``edit`` to its HTML."""
+    root = tmp_path / "html"
+    top = Path(page).parts[0]
+    root.mkdir()
+    for entry in HTML.iterdir():
+        if entry.name != top:
+            (root / entry.name).symlink_to(entry, entry.is_dir())
+    dest = root / page
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    html = (HTML / page).read_text(encoding="utf-8")
+    new = edit(html)
+    assert new != html, "the corruption did not change the page"
+    dest.write_text(new, encoding="utf-8")
+    return root, page
+
+
+def _new_problems(book_browser, tmp_path, page, edit) -> list[str]:
+    pristine_root, _ = _copy_page(tmp_path / "pristine", page, lambda s: s + " ")
+    broken_root, _ = _copy_page(tmp_path / "broken", page, edit)
+    before = set(book_browser.check_page(pristine_root, page).problems)
+    after = book_browser.check_page(broken_root, page)
+    assert not after.ok
+    return [p for p in after.problems if p not in before]
+
+
+@pytest.fixture
+def sample_page(browser_check):
+    return _page_with_math_and_images()
+
+
+@pytest.fixture
+def workdir(tmp_path):
+    (tmp_path / "pristine").mkdir()
+    (tmp_path / "broken").mkdir()
+    return tmp_path
+
+
+def test_checker_fails_when_mathjax_is_missing(book_browser, workdir, sample_page):
+    def drop_mathjax(html):
+        return re.sub(r'<script[^>]*src="[^"]*mathjax[^"]*"[^>]*>\s*</script>',
+                      "", html, flags=re.I)
+
+    new = _new_problems(book_browser, workdir, sample_page, drop_mathjax)
+    assert any("not typeset" in p for p in new), new
+    assert any("MathJax" in p for p in new), new
+    assert any("raw TeX" in p for p in new), new
+
+
+def test_checker_fails_on_a_tex_error(book_browser, workdir, sample_page):
+    bad = ('<div class="math notranslate nohighlight">'
+           r"\[\frac{\delta r}\]</div>")
+
+    new = _new_problems(book_browser, workdir, sample_page,
+                        lambda html: html.replace("</article>", bad + "</article>", 1))
+    assert any("MathJax error" in p for p in new), new
+
+
+def test_checker_fails_on_a_request_outside_the_book(book_browser, workdir,
+                                                     sample_page):
+    # loopback address; the route handler aborts it before any connection
+    link = '<link rel="stylesheet" href="http://127.0.0.1:9/outside.css">'
+    new = _new_problems(book_browser, workdir, sample_page,
+                        lambda html: html.replace("</head>", link + "</head>", 1))
+    assert any("request left the book" in p and "127.0.0.1:9" in p
+               for p in new), new
+
+
+def test_checker_fails_on_a_missing_image(book_browser, workdir, sample_page):
+    img = '<img src="../_images/no-such-figure.png" alt="missing">'
+    new = _new_problems(book_browser, workdir, sample_page,
+                        lambda html: html.replace("</article>", img + "</article>", 1))
+    assert any("image did not load" in p and "no-such-figure" in p
+               for p in new), new

@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Build the PDF of the whole book through LaTeX (xelatex, see `latex:` in
+# _config.yml) and leave it at a stable path:
+#
+#   _build/latex/book.pdf         (written by latexmk)
+#   _build/html/_static/book.pdf  (copy, when the HTML book has been built,
+#                                  so the HTML's download link finds it)
+#
+# Fails when xelatex reports a missing glyph ("Missing character"), so a
+# Greek or Cyrillic letter, a degree or an arcsecond sign that the font lacks
+# cannot silently vanish from the PDF.
+#
+# Needs TeX Live and the fonts: tools/install_system_deps.sh --pdf-only
+# Env: JB (jupyter-book executable), PATH_OUTPUT (where _build goes; default:
+# the repository root, like `make book`), JB_FLAGS (extra flags).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+JB=${JB:-$root/.venv/bin/jupyter-book}
+PATH_OUTPUT=${PATH_OUTPUT:-$root}
+JB_FLAGS=${JB_FLAGS:--n --keep-going}
+build=$PATH_OUTPUT/_build
+
+for tool in xelatex latexmk; do
+  if ! command -v "$tool" >/dev/null; then
+    echo "build_pdf: $tool not found; run tools/install_system_deps.sh --pdf-only" >&2
+    exit 1
+  fi
+done
+
+start=$(date +%s)
+# 1. the LaTeX sources (what `--builder pdflatex` does before it runs make)
+# shellcheck disable=SC2086
+"$JB" build . --builder latex --path-output "$PATH_OUTPUT" $JB_FLAGS
+tex=$build/latex/book.tex
+pdf=$build/latex/book.pdf
+log=$build/latex/book.log
+
+# 2. Sphinx wraps every displayed equation in split, inside which amsmath
+# forbids \tag; the notebooks' equation outputs carry the paper's numbers
+# as \tag{N}. Move each such \tag after \end{split}, where it numbers the
+# enclosing equation* (the HTML/MathJax side is not touched).
+"$root/.venv/bin/python" - "$tex" <<'PY'
+import re, sys
+path = sys.argv[1]
+tex = open(path, encoding="utf-8").read()
+pattern = re.compile(
+    r"(\\begin\{split\}(?:(?!\\end\{split\}).)*?)\s*\\tag\{([^{}]*)\}\s*\\end\{split\}",
+    re.S)
+tex, n = pattern.subn(r"\1\\end{split}\\tag{\2}", tex)
+open(path, "w", encoding="utf-8").write(tex)
+print(f"build_pdf: moved {n} \\tag out of split")
+PY
+
+# 3. xelatex through latexmk (latexmkrc and Makefile written by Sphinx)
+rm -f "$pdf"
+make -C "$build/latex" all-pdf LATEXMKOPTS="-interaction=nonstopmode -halt-on-error" \
+  > "$build/latex/make.out" 2>&1 || {
+  echo "build_pdf: latexmk failed; the end of $log:" >&2
+  tail -40 "$log" >&2
+  exit 1
+}
+if [ ! -s "$pdf" ]; then
+  echo "build_pdf: no PDF at $pdf" >&2
+  exit 1
+fi
+
+if grep -q "Missing character" "$log"; then
+  echo "build_pdf: glyphs missing from the fonts (from $log):" >&2
+  grep "Missing character" "$log" | sort | uniq -c >&2
+  exit 1
+fi
+if grep -qE "^! |LaTeX Error" "$log"; then
+  echo "build_pdf: LaTeX errors in $log:" >&2
+  grep -E -A3 "^! |LaTeX Error" "$log" >&2
+  exit 1
+fi
+undefined=$(grep -cE "Reference .* undefined|Citation .* undefined" "$log" || true)
+if [ "$undefined" -gt 0 ]; then
+  echo "build_pdf: $undefined undefined references/citations in $log:" >&2
+  grep -E "Reference .* undefined|Citation .* undefined" "$log" | sort -u >&2
+  exit 1
+fi
+
+if [ -d "$build/html/_static" ]; then
+  cp "$pdf" "$build/html/_static/book.pdf"
+  echo "build_pdf: copied to $build/html/_static/book.pdf"
+fi
+pages=$(pdfinfo "$pdf" 2>/dev/null | awk '/^Pages:/ {print $2}' || true)
+echo "build_pdf: $pdf (${pages:-?} pages) in $(( $(date +%s) - start )) s"

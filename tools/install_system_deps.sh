@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Install the Debian packages the PDF build and the browser test need:
+#   * TeX Live for `jupyter-book build . --builder pdflatex` (xelatex engine,
+#     latexmk, the LaTeX packages sphinx and sphinx-jupyterbook-latex load,
+#     Cyrillic and Greek language support; the book uses Sphinx's own LaTeX
+#     class (use_jupyterbook_latex: false), so texlive-fonts-extra is not needed);
+#   * OpenType fonts with Latin, Greek and Cyrillic glyphs (FreeSerif/FreeSans/
+#     FreeMono from fonts-freefont-otf; DejaVu as a fallback);
+#   * poppler-utils (pdftoppm, pdffonts) to look at the PDF;
+#   * chromium, driven by Playwright (pip) for tests/browser.
+#
+# Idempotent: installs only the packages that are missing, and does nothing
+# (no apt-get update either) when everything is already there.
+# Usage: tools/install_system_deps.sh [--pdf-only|--browser-only]
+set -euo pipefail
+
+pdf_pkgs=(
+  texlive-xetex
+  texlive-latex-recommended
+  texlive-latex-extra
+  texlive-fonts-recommended
+  texlive-lang-cyrillic
+  texlive-lang-greek
+  latexmk
+  xindy
+  fonts-freefont-otf
+  fonts-dejavu-core
+  poppler-utils
+)
+browser_pkgs=(
+  chromium
+)
+
+case "${1:-}" in
+  --pdf-only) wanted=("${pdf_pkgs[@]}") ;;
+  --browser-only) wanted=("${browser_pkgs[@]}") ;;
+  "") wanted=("${pdf_pkgs[@]}" "${browser_pkgs[@]}") ;;
+  *) echo "usage: $0 [--pdf-only|--browser-only]" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${wanted[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_system_deps: all ${#wanted[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+echo "install_system_deps: installing ${missing[*]}"
+start=$(date +%s)
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# --no-install-recommends keeps TeX Live's documentation and the many
+# optional packages out (several minutes and >1 GB less).
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install_system_deps: done in $(( $(date +%s) - start )) s"
