@@ -60,6 +60,8 @@ latex:
     targetname: book.tex
 
 sphinx:
+  extra_extensions:
+    - sphinx_exercise
   config:
     nitpicky: true
     # a failing notebook cell fails the build

@@ -4,6 +4,7 @@ root: book/intro
 parts:
   - caption: Foundations
     chapters:
+      - file: notebooks/00_schuler_primer
       - file: book/notation
       - file: notebooks/01_error_models
   - caption: Schuler-loop error theory, eqs. (3)-(8)
@@ -19,6 +20,7 @@ parts:
       - file: notebooks/08_verification
       - file: notebooks/09_budget
       - file: notebooks/10_products
+      - file: notebooks/11_explore
       - file: notebooks/errata
   - caption: Back matter
     chapters:
