@@ -26,8 +26,10 @@ manoeuvres:
   acceleration: "2 m/s^2"
 
 flight:
-  # simulation only: the one-channel model does not depend on them
+  # airspeed: sets the velocity change of the heading turn (2V after 180 deg),
+  # which governs the accelerometer scale-factor bound when 2V > dV
   speed: "200 m/s"
+  # simulation only: the one-channel model does not depend on altitude, latitude
   altitude: "10 km"
   latitude: "50 deg"
 

@@ -12,7 +12,7 @@ import sympy as sp
 
 from derivations import codegen, generated_bounds as G
 
-ARGS = dict(delta_r=3704.0, t_out=600.0, gamma=np.pi / 6, dV=200.0, R=6.371e6, g=9.81)
+ARGS = dict(delta_r=3704.0, t_out=600.0, gamma=np.pi / 6, dV=200.0, V=200.0, R=6.371e6, g=9.81)
 
 
 def per_call(fn, repeat):
@@ -40,7 +40,7 @@ def main():
     rng = np.random.default_rng(0)
     n = 10 ** 6
     grid = dict(delta_r=rng.uniform(500, 2e4, n), t_out=rng.uniform(10, 6000, n),
-                gamma=rng.uniform(0.1, 1.4, n), dV=rng.uniform(10, 400, n),
+                gamma=rng.uniform(0.1, 1.4, n), dV=rng.uniform(10, 400, n), V=rng.uniform(50, 300, n),
                 R=np.full(n, 6.371e6), g=np.full(n, 9.81))
     t0 = time.perf_counter()
     for f in G.FUNCTIONS.values():

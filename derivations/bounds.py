@@ -25,7 +25,8 @@ from . import paper
 from . import symbols as S
 from .channel import solve_channel
 from .sensor_models import error_lines
-from .turn import manoeuvre_tilt, residual_after_heading_change, worst_case_norm
+from .turn import (manoeuvre_tilt, residual_after_heading_change, turn_velocity_step,
+                   worst_case_norm)
 
 b = S.bound
 #: Schuler phase variable x = sqrt(g/R)·t used by the maximisation
@@ -142,7 +143,7 @@ def oriented(dr):
     lead = sp.series(h, x, 0, 6).removeO().as_ordered_terms()[-1]
     # the sign depends on γ only through factors positive on (0°, 90°); read
     # it at a representative point (positivity of the peak is asserted later)
-    probe = {x: 1, S.R: 1, S.g: 1, b: 1, S.gamma: sp.pi / 6, S.dV: 1, S.t_out: 1}
+    probe = {x: 1, S.R: 1, S.g: 1, b: 1, S.gamma: sp.pi / 6, S.dV: 1, S.V: 1, S.t_out: 1}
     sign = 1 if float(lead.subs(probe)) > 0 else -1
     return sign * dr
 
@@ -152,7 +153,7 @@ def check_first_peak_is_global(row, R=6.371e6, g=9.81, points=2001):
     import numpy as np
     if row.peak["worst"] is None or row.key == "gyro.drift":
         return True
-    vals = {S.R: R, S.g: g, b: 1.0, S.gamma: 0.5, S.dV: 100.0}
+    vals = {S.R: R, S.g: g, b: 1.0, S.gamma: 0.5, S.dV: 100.0, S.V: 200.0}
     f = sp.lambdify(S.t, sp.Abs(row.response).subs(vals), "numpy")
     ts = np.linspace(0, 2 * np.pi * np.sqrt(R / g), points)
     return bool(np.max(f(ts)) <= float(row.peak["worst"].subs(vals)) * (1 + 1e-12))
@@ -224,17 +225,22 @@ def rows(turn_angle=sp.pi):
             "levelling hides the error in a tilt; the turn rotates the error against the tilt",
             sol["dr"], "m/s^2" if kind == "bias" else "rad")
 
-    # accelerometer scale factor: a speed change dV leaves a velocity step
-    # the X line of eq. (2) with only scale factors; ∫ a_X dt over the speed
+    # accelerometer scale factor: a speed change dV leaves a velocity step;
+    # so does a heading turn (its centripetal specific force is read by the
+    # normal accelerometer). The characteristic manoeuvre is the larger step.
+    # The X line of eq. (2) with only scale factors; ∫ a_X dt over the speed
     # change is dV, and the line is linear in a_X, so ∫ δa_X dt = ∂δa_X/∂a_X · dV
     line_x = error_lines("accel")["X"].subs(
         {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_mis.values())})
-    dv0 = sp.Abs(sp.diff(line_x, S.a["X"]) * S.dV).subs(S.accel_scale["X"], b)
+    step_speed = sp.Abs(sp.diff(line_x, S.a["X"]) * S.dV).subs(S.accel_scale["X"], 1)
+    step_turn = worst_case_norm(list(turn_velocity_step(turn_angle).values()))
+    dv0 = sp.Max(step_speed, step_turn) * b
     sol = {k: v.subs(S.dv0, dv0) for k, v in vstep.items()}
     out["accel.scale_factor"] = _row(
         "accel.scale_factor", "accel", "scale factor δka",
-        "straight flight after a longitudinal speed change dV",
-        "the X accelerometer integrates (1 − δk)·dV: a velocity step δk·dV",
+        "straight flight after a speed change dV or a heading turn at speed V, whichever is larger",
+        ("the X accelerometer integrates (1 − δk)·dV in the speed change, the normal (Y) "
+         "accelerometer (1 − δk) times the turn's velocity chord 2V·sin(Δψ/2): a velocity step"),
         sol["dr"], "1")
     return out
 

@@ -33,6 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--outage", help='GNSS outage time, e.g. "10 min"')
     t.add_argument("--bank", help='bank angle of the turn, e.g. "30 deg"')
     t.add_argument("--delta-v", help='speed change, e.g. "200 m/s"')
+    t.add_argument("--speed", help='airspeed (sets the turn\'s velocity change), e.g. "200 m/s"')
     t.add_argument("--horizon", help="worst | outage")
     t.add_argument("--format", default="md", help="md | csv | json")
     t.add_argument("--allocation", help="equal | weighted: error-budget allocation of the JSON "
@@ -42,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _markdown(p, entries) -> str:
     lines = [f"Specification for δr = {p.delta_r:.6g} m, outage {p.outage:.6g} s, "
-             f"bank {p.bank:.6g} rad, dV = {p.delta_v:.6g} m/s, horizon {p.horizon}", "",
+             f"bank {p.bank:.6g} rad, dV = {p.delta_v:.6g} m/s, V = {p.speed:.6g} m/s, horizon {p.horizon}", "",
              "| sensor | error | paper | book (spec) | spec/paper |", "|---|---|---|---|---|"]
     for e in entries:
         lines.append(f"| {e.sensor} | {e.error} | {spec.display(e.key, e.paper)} | "
@@ -69,7 +70,7 @@ def run(argv=None) -> int:
         raise _UsageError(f"--allocation: {args.allocation!r} is not allowed; use equal or weighted")
     p = P.load(args.params)
     p = p.with_overrides(delta_r=args.delta_r, outage=args.outage, bank=args.bank,
-                         delta_v=args.delta_v, horizon=args.horizon,
+                         delta_v=args.delta_v, speed=args.speed, horizon=args.horizon,
                          allocation_method=args.allocation)
     if args.format == "json":
         from . import budget, verification

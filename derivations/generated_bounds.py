@@ -3,7 +3,7 @@
 Do not edit: run `python -m derivations.codegen` to regenerate. A test fails if
 this file differs from what the derivation gives.
 
-Arguments (SI): delta_r [m], t_out [s], gamma [rad], dV [m/s], R [m], g [m/s^2].
+Arguments (SI): delta_r [m], t_out [s], gamma [rad], dV [m/s], V [m/s], R [m], g [m/s^2].
 Every function accepts NumPy arrays (broadcast) as well as floats.
 """
 import numpy
@@ -31,30 +31,30 @@ def _one_minus_cos(x):
 
 
 
-def gyro_drift_worst(delta_r, t_out, gamma, dV, R, g):
+def gyro_drift_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.drift, horizon 'worst' (rad/s)."""
     x0 = numpy.sqrt(g)
     return (1/2)*numpy.sqrt(2)*delta_r*x0/(R**(3/2)*_x_minus_sin(t_out*x0/numpy.sqrt(R)))
 
 
-def gyro_drift_outage(delta_r, t_out, gamma, dV, R, g):
+def gyro_drift_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.drift, horizon 'outage' (rad/s)."""
     x0 = numpy.sqrt(g)
     return (1/2)*numpy.sqrt(2)*delta_r*x0/(R**(3/2)*_x_minus_sin(t_out*x0/numpy.sqrt(R)))
 
 
-def gyro_drift_paper(delta_r, t_out, gamma, dV, R, g):
+def gyro_drift_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, gyro.drift (rad/s)."""
     x0 = numpy.sqrt(g)
     return (1/2)*numpy.sqrt(2)*delta_r*x0/(R**(3/2)*_x_minus_sin(t_out*x0/numpy.sqrt(R)))
 
 
-def gyro_scale_factor_worst(delta_r, t_out, gamma, dV, R, g):
+def gyro_scale_factor_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.scale_factor, horizon 'worst' (1)."""
     return (1/4)*delta_r/(R*(gamma + numpy.sin(2*gamma)))
 
 
-def gyro_scale_factor_outage(delta_r, t_out, gamma, dV, R, g):
+def gyro_scale_factor_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.scale_factor, horizon 'outage' (1)."""
     x0 = numpy.sqrt(R)
     x1 = numpy.sqrt(g)
@@ -62,17 +62,17 @@ def gyro_scale_factor_outage(delta_r, t_out, gamma, dV, R, g):
     return numpy.select([numpy.less(t_out, numpy.pi*x0/x1),True], [(1/2)*x2/_one_minus_cos(t_out*x1/x0),(1/4)*x2], default=numpy.nan)
 
 
-def gyro_scale_factor_paper(delta_r, t_out, gamma, dV, R, g):
+def gyro_scale_factor_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, gyro.scale_factor (1)."""
     return (1/8)*numpy.sqrt(2)*delta_r/(R*gamma)
 
 
-def gyro_misalignment_worst(delta_r, t_out, gamma, dV, R, g):
+def gyro_misalignment_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.misalignment, horizon 'worst' (rad)."""
     return (1/8)*numpy.sqrt(2)*delta_r/(R*numpy.sqrt(2*numpy.sin(gamma) - numpy.cos(2*gamma) + 2))
 
 
-def gyro_misalignment_outage(delta_r, t_out, gamma, dV, R, g):
+def gyro_misalignment_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, gyro.misalignment, horizon 'outage' (rad)."""
     x0 = numpy.sqrt(R)
     x1 = numpy.sqrt(g)
@@ -80,17 +80,17 @@ def gyro_misalignment_outage(delta_r, t_out, gamma, dV, R, g):
     return numpy.select([numpy.less(t_out, numpy.pi*x0/x1),True], [(1/4)*x2/_one_minus_cos(t_out*x1/x0),(1/8)*x2], default=numpy.nan)
 
 
-def gyro_misalignment_paper(delta_r, t_out, gamma, dV, R, g):
+def gyro_misalignment_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, gyro.misalignment (rad)."""
     return (1/8)*numpy.sqrt(2)*delta_r/R
 
 
-def accel_bias_worst(delta_r, t_out, gamma, dV, R, g):
+def accel_bias_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.bias, horizon 'worst' (m/s^2)."""
     return (1/8)*numpy.sqrt(2)*delta_r*g/R
 
 
-def accel_bias_outage(delta_r, t_out, gamma, dV, R, g):
+def accel_bias_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.bias, horizon 'outage' (m/s^2)."""
     x0 = numpy.sqrt(R)
     x1 = numpy.sqrt(g)
@@ -98,37 +98,37 @@ def accel_bias_outage(delta_r, t_out, gamma, dV, R, g):
     return numpy.select([numpy.less(t_out, numpy.pi*x0/x1),True], [(1/4)*x2/_one_minus_cos(t_out*x1/x0),(1/8)*x2], default=numpy.nan)
 
 
-def accel_bias_paper(delta_r, t_out, gamma, dV, R, g):
+def accel_bias_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, accel.bias (m/s^2)."""
     return (1/8)*numpy.sqrt(2)*delta_r*g/R
 
 
-def accel_scale_factor_worst(delta_r, t_out, gamma, dV, R, g):
+def accel_scale_factor_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.scale_factor, horizon 'worst' (1)."""
-    return delta_r*numpy.sqrt(g)/(numpy.sqrt(R)*dV)
+    return delta_r*numpy.sqrt(g)/(numpy.sqrt(R)*numpy.maximum(dV, 2*V))
 
 
-def accel_scale_factor_outage(delta_r, t_out, gamma, dV, R, g):
+def accel_scale_factor_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.scale_factor, horizon 'outage' (1)."""
     x0 = numpy.sqrt(g)
     x1 = t_out*x0
     x2 = numpy.sqrt(R)
     x3 = x2**(-1.0)
-    x4 = delta_r*x0/dV
+    x4 = delta_r*x0/numpy.maximum(dV, 2*V)
     return numpy.select([numpy.less(t_out, (1/2)*numpy.pi*x2/x0),True], [-x4/(-x1 + x2*_x_minus_sin(x1*x3)),x3*x4], default=numpy.nan)
 
 
-def accel_scale_factor_paper(delta_r, t_out, gamma, dV, R, g):
+def accel_scale_factor_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, accel.scale_factor (1)."""
     return delta_r*numpy.sqrt(g)/(numpy.sqrt(R)*dV)
 
 
-def accel_misalignment_worst(delta_r, t_out, gamma, dV, R, g):
+def accel_misalignment_worst(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.misalignment, horizon 'worst' (rad)."""
     return (1/8)*numpy.sqrt(2)*delta_r/R
 
 
-def accel_misalignment_outage(delta_r, t_out, gamma, dV, R, g):
+def accel_misalignment_outage(delta_r, t_out, gamma, dV, V, R, g):
     """Derived bound, accel.misalignment, horizon 'outage' (rad)."""
     x0 = numpy.sqrt(R)
     x1 = numpy.sqrt(g)
@@ -136,7 +136,7 @@ def accel_misalignment_outage(delta_r, t_out, gamma, dV, R, g):
     return numpy.select([numpy.less(t_out, numpy.pi*x0/x1),True], [(1/4)*x2/_one_minus_cos(t_out*x1/x0),(1/8)*x2], default=numpy.nan)
 
 
-def accel_misalignment_paper(delta_r, t_out, gamma, dV, R, g):
+def accel_misalignment_paper(delta_r, t_out, gamma, dV, V, R, g):
     """The paper's printed formula, accel.misalignment (rad)."""
     return (1/8)*numpy.sqrt(2)*delta_r/R
 

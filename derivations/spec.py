@@ -32,14 +32,15 @@ MANOEUVRE = {
     "gyro.scale_factor": "straight flight after a coordinated 180° heading turn at bank γ",
     "gyro.misalignment": "straight flight after a coordinated 180° heading turn at bank γ",
     "accel.bias": "straight flight after a 180° heading turn",
-    "accel.scale_factor": "straight flight after a longitudinal speed change dV",
+    "accel.scale_factor": ("straight flight after a longitudinal speed change dV or a 180° "
+                           "heading turn at speed V, whichever changes the velocity more"),
     "accel.misalignment": "straight flight after a 180° heading turn",
 }
 
 
 def _args(p: Parameters):
     return dict(delta_r=p.delta_r, t_out=p.outage, gamma=p.bank, dV=abs(p.delta_v),
-                R=p.radius, g=p.gravity)
+                V=p.speed, R=p.radius, g=p.gravity)
 
 
 def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
@@ -127,7 +128,8 @@ def as_json(p: Parameters, extra: dict | None = None) -> dict:
             bounds[e.key].update(extra[e.key])
     return {
         "parameters": {"delta_r_m": p.delta_r, "outage_s": p.outage, "bank_rad": p.bank,
-                       "delta_v_m_s": p.delta_v, "earth_radius_m": p.radius,
+                       "delta_v_m_s": p.delta_v, "speed_m_s": p.speed,
+                       "earth_radius_m": p.radius,
                        "gravity_m_s2": p.gravity, "horizon": p.horizon},
         "bounds": bounds,
     }

@@ -56,6 +56,8 @@ dpsi = sp.Symbol("Delta_psi", real=True)
 omega_turn = sp.Symbol("omega_Y", real=True)
 #: longitudinal speed increment (paper: dV)
 dV = sp.Symbol("dV", positive=True)
+#: airspeed of the flight (enters the heading turn's velocity change 2V·sin(Δψ/2))
+V = sp.Symbol("V", positive=True)
 
 # --- body-frame kinematics (eqs. 1-2) -------------------------------------
 #: absolute angular rate components in the body frame

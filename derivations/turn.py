@@ -239,3 +239,28 @@ def resolve_abs_on_bank(expr):
 
     return expr.replace(lambda e: isinstance(e, sp.Abs) and e.args[0].free_symbols <= {S.gamma},
                         lambda e: fix(e.args[0]))
+
+
+@lru_cache(maxsize=None)
+def turn_velocity_step(dpsi=sp.pi):
+    """Velocity error left by accelerometer scale factors over a coordinated turn.
+
+    In a coordinated turn at bank γ the specific force is along body Y,
+    f_b = (0, g/cos γ, 0); the scale-factor errors of eq. (2) give
+    δf_b = −diag(δk_a)·f_b, resolved in the level frame by C_nb(ψ, γ). Time
+    runs as dt = V·dψ/(g·tan γ) (turn rate g·tan γ/V), so the horizontal
+    velocity error is the integral over ψ from 0 to ``dpsi``. Returns
+    ``{error_symbol: (δv_N1, δv_E1)}`` per unit error; only δk_aY survives,
+    with magnitude 2V·sin(Δψ/2): the chord of the velocity vector.
+    """
+    lines = error_lines("accel")
+    keep = set(S.accel_scale.values())
+    others = {e: 0 for e in list(S.accel_bias.values()) + list(S.accel_mis.values())}
+    f_b = [0, S.g / sp.cos(S.gamma), 0]
+    subs = {S.a[i]: f_b[k] for k, i in enumerate(S.AXES)}
+    df_b = sp.Matrix([lines[i].subs(others).subs(subs) for i in S.AXES])
+    df_n = _c_nb(psi, S.gamma) * df_b
+    dt_dpsi = S.V / (S.g * sp.tan(S.gamma))
+    dv = (df_n * dt_dpsi).applyfunc(lambda e: sp.simplify(sp.integrate(sp.expand(e), (psi, 0, dpsi))))
+    horizontal = sp.Matrix([dv[0], dv[2]])
+    return {e: tuple(sp.simplify(horizontal[k].diff(e)) for k in range(2)) for e in keep}

@@ -124,17 +124,19 @@ def forcing_per_unit(key: str):
         amp = sp.sqrt(sp.factor(mag2)).subs({s: b for s in mag2.free_symbols & keep})
         return "tilt", sp.simplify(amp / S.g / b)
     if key == "accel.scale_factor":
+        from .turn import turn_velocity_step
         line_x = error_lines("accel")["X"]
         c = sp.Abs(sp.diff(line_x, S.a["X"]) * S.dV).subs(
             {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_mis.values())})
         c = c.subs(S.accel_scale["X"], b)
-        return "velocity", sp.simplify(c / b)
+        turn = worst_case_norm(list(turn_velocity_step(sp.pi).values()))
+        return "velocity", sp.Max(sp.simplify(c / b), turn)
     raise KeyError(key)
 
 
 def _num(expr, p: Parameters, extra=None):
     vals = {S.R: p.radius, S.g: p.gravity, S.gamma: p.bank, S.dV: abs(p.delta_v),
-            S.t_out: p.outage}
+            S.V: p.speed, S.t_out: p.outage}
     vals.update(extra or {})
     return sp.sympify(expr).subs(vals)
 
@@ -209,6 +211,18 @@ class StrapdownCheck:
         return float(self.peak_time - self.manoeuvre[1])
 
 
+def trajectory_row(key: str, p: Parameters) -> int:
+    """Which characteristic trajectory verifies a row.
+
+    The accelerometer scale factor is verified on the manoeuvre that governs
+    its bound: the 180° heading turn when its velocity chord 2V exceeds the
+    speed change |dV|, the speed change otherwise (as in the derivation).
+    """
+    if key == "accel.scale_factor" and 2 * p.speed >= abs(p.delta_v):
+        return STRAPDOWN_ROW["accel.bias"]          # the heading-turn flight
+    return STRAPDOWN_ROW[key]
+
+
 @lru_cache(maxsize=8)
 def _trajectory(row: int, p: Parameters, dt: float, delta_psi: float):
     from . import strapdown as sd
@@ -238,7 +252,8 @@ def _strapdown(key, p, dt, bound, delta_psi):
     from . import strapdown as sd
     row = STRAPDOWN_ROW[key]
     sensor, kind = sd.ROWS[row][:2]
-    traj = _trajectory(row, p, dt, delta_psi)
+    trow = trajectory_row(key, p)
+    traj = _trajectory(trow, p, dt, delta_psi)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         wc = sd.worst_case_peak(traj, sensor, kind, bound, _window(key, p, traj),
@@ -256,7 +271,7 @@ def _strapdown(key, p, dt, bound, delta_psi):
                           (float(ev.get("manoeuvre_start", 0.0)), float(ev.get("manoeuvre_end", 0.0))),
                           (float(t0), float(t1)), float(wc.linearity_error),
                           tuple(float(x) for x in wc.signs),
-                          delta_psi if row in (2, 3, 4, 6) else 0.0, series)
+                          delta_psi if trow in (2, 3, 4, 6) else 0.0, series)
 
 
 def strapdown_check(key: str, p: Parameters, dt: float = DEFAULT_DT,

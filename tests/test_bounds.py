@@ -7,14 +7,14 @@ import sympy as sp
 from derivations import bounds as B, symbols as S
 
 VALS = {S.R: 6.371e6, S.g: 9.81, S.delta_r: 3704.0, S.t_out: 600.0,
-        S.gamma: math.radians(30), S.dV: 200.0}
+        S.gamma: math.radians(30), S.dV: 200.0, S.V: 200.0}
 ROWS = B.rows()
 
 
 def test_paper_agreement_pattern():
     agree = {k: B.paper_check(k)[0] for k in B.ROW_KEYS}
     assert agree == {"gyro.drift": True, "gyro.scale_factor": False, "gyro.misalignment": False,
-                     "accel.bias": True, "accel.scale_factor": True, "accel.misalignment": True}
+                     "accel.bias": True, "accel.scale_factor": False, "accel.misalignment": True}
 
 
 def test_gyro_scale_factor_ratio_to_paper():
@@ -55,3 +55,21 @@ def test_first_peak_is_global():
 def test_sqrt2_from_two_horizontal_sensors():
     _, box = B.horizontal_amplitude()
     assert box == sp.sqrt(2) * S.bound
+
+
+def test_accel_scale_factor_turn_step_is_the_velocity_chord():
+    """The turn's velocity error per unit δk is |Δv| of the velocity vector, 2V·sin(Δψ/2)."""
+    from derivations import turn as T
+    for deg in (30, 90, 180):
+        c = T.turn_velocity_step(sp.rad(deg))
+        mag = T.worst_case_norm(list(c.values()))
+        vals = {S.V: 200.0, S.gamma: math.radians(25), S.g: 9.81}
+        assert abs(float(mag.subs(vals)) - 2 * 200.0 * math.sin(math.radians(deg) / 2)) < 1e-9
+
+
+def test_accel_scale_factor_is_governed_by_the_larger_velocity_change():
+    row = ROWS["accel.scale_factor"]
+    slow = {**VALS, S.V: 50.0}      # 2V = 100 < dV = 200: the paper's manoeuvre
+    assert abs(float(row.bound["worst"].subs(slow)) - 3704.0 * math.sqrt(9.81 / 6.371e6) / 200.0) < 1e-15
+    fast = {**VALS, S.V: 250.0}     # 2V = 500 > dV: the turn
+    assert abs(float(row.bound["worst"].subs(fast)) - 3704.0 * math.sqrt(9.81 / 6.371e6) / 500.0) < 1e-15

@@ -19,7 +19,7 @@ def test_generated_matches_symbolic_at_random_points():
     n = 200
     pts = {
         "delta_r": rng.uniform(100, 2e4, n), "t_out": rng.uniform(1, 2e4, n),
-        "gamma": rng.uniform(0.05, 1.5, n), "dV": rng.uniform(1, 500, n),
+        "gamma": rng.uniform(0.05, 1.5, n), "dV": rng.uniform(1, 500, n), "V": rng.uniform(50, 300, n),
         "R": rng.uniform(6.3e6, 6.4e6, n), "g": rng.uniform(9.7, 9.9, n),
     }
     for name, (expr, _doc) in exprs.items():
@@ -37,7 +37,7 @@ def test_drift_bound_accurate_from_1ms_to_many_schuler_periods():
     R, g, dr = 6.371e6, 9.81, 3704.0
     TS = 2 * math.pi * math.sqrt(R / g)
     ts = np.concatenate([np.geomspace(1e-3, 50 * TS, 400), [0.5, 1.0, 600.0]])
-    got = G.gyro_drift_worst(dr, ts, 0.5, 200.0, R, g)
+    got = G.gyro_drift_worst(dr, ts, 0.5, 200.0, 200.0, R, g)
     with mpmath.workdps(60):
         nu = mpmath.sqrt(mpmath.mpf(g) / R)
         for t, v in zip(ts, got):
@@ -51,5 +51,5 @@ def test_naive_formula_would_fail_the_accuracy_requirement():
     R, g, dr, t = 6.371e6, 9.81, 3704.0, 1e-3
     TS = 2 * math.pi * math.sqrt(R / g)
     naive = dr / (math.sqrt(2) * R * (t - TS / (2 * math.pi) * math.sin(2 * math.pi * t / TS)))
-    good = G.gyro_drift_worst(dr, t, 0.5, 200.0, R, g)
+    good = G.gyro_drift_worst(dr, t, 0.5, 200.0, 200.0, R, g)
     assert abs(naive / good - 1) > 1e-6

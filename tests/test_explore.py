@@ -93,7 +93,10 @@ def test_moving_a_slider_triggers_the_recompute():
     assert ex.view is not first
     assert ex.view.parameters.delta_v == pytest.approx(100.0)
     assert ex.view.entries == spec.table(_si(ex.values()))
-    assert ex.view.bound("accel.scale_factor") == pytest.approx(2 * first.bound("accel.scale_factor"))
+    # the accelerometer scale factor follows the larger velocity change, max(dV, 2V)
+    old_dv = abs(first.parameters.delta_v)
+    ratio = max(old_dv, 2 * P.speed) / max(100.0, 2 * P.speed)
+    assert ex.view.bound("accel.scale_factor") == pytest.approx(ratio * first.bound("accel.scale_factor"))
     assert ex.view.bound("gyro.drift") == first.bound("gyro.drift")
 
 
