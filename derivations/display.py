@@ -68,3 +68,25 @@ def compare(name, derived, printed, assumptions=None) -> Comparison:
 
 def md(text: str) -> Markdown:
     return Markdown(text)
+
+
+class Table:
+    """A pandas DataFrame shown as HTML in the web book and as a Markdown
+    (hence LaTeX) table in the PDF; its plain-text form is the DataFrame's.
+
+    myst-nb picks text/html for HTML and text/markdown before text/plain for
+    LaTeX, so gluing a ``Table`` instead of a DataFrame keeps both outputs
+    real tables.
+    """
+
+    def __init__(self, frame):
+        self.frame = frame
+
+    def _repr_html_(self):
+        return self.frame.to_html()
+
+    def _repr_markdown_(self):
+        return self.frame.to_markdown()
+
+    def __repr__(self):
+        return self.frame.to_string()
