@@ -87,22 +87,9 @@ def pages_from_toc(html_root: Path, toc: Path = ROOT / "_toc.yml") -> list[str]:
     in order; falls back to every .html file when there is no toc."""
     if not toc.exists():
         return all_pages(html_root)
-    import yaml
-
-    def walk(node):
-        if isinstance(node, dict):
-            for key in ("root", "file"):
-                if isinstance(node.get(key), str):
-                    yield node[key]
-            for value in node.values():
-                if isinstance(value, (list, dict)):
-                    yield from walk(value)
-        elif isinstance(node, list):
-            for item in node:
-                yield from walk(item)
-
-    files = list(dict.fromkeys(walk(yaml.safe_load(toc.read_text()))))
-    return [str(Path(f).with_suffix(".html")) for f in files]
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from check_html import toc_pages
+    return [f"{page}.html" for page in toc_pages(toc)]
 
 
 def all_pages(html_root: Path) -> list[str]:

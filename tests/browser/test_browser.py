@@ -18,7 +18,6 @@ import re
 from pathlib import Path
 
 import pytest
-import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 HTML = Path(os.environ.get("BOOK_HTML", ROOT / "_build" / "html"))
@@ -27,20 +26,8 @@ SPEC = "notebooks/07_specification.html"
 
 
 def _toc_pages() -> list[str]:
-    def walk(node):
-        if isinstance(node, dict):
-            for key in ("root", "file"):
-                if isinstance(node.get(key), str):
-                    yield node[key]
-            for value in node.values():
-                if isinstance(value, (dict, list)):
-                    yield from walk(value)
-        elif isinstance(node, list):
-            for item in node:
-                yield from walk(item)
-
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    return [str(Path(f).with_suffix(".html")) for f in dict.fromkeys(walk(toc))]
+    from browser_check import pages_from_toc   # tools/ is on sys.path (conftest)
+    return pages_from_toc(HTML, ROOT / "_toc.yml")
 
 
 PAGES = _toc_pages()
