@@ -50,6 +50,9 @@ class Row:
     bound: dict                # horizon -> bound (expression without b)
     peak_time: dict            # horizon -> time of the peak (None: unbounded)
     si_unit: str
+    #: the manoeuvre's forcing of the channel per unit error: ("drift", c) for
+    #: δω = c·b, ("tilt", c) for a tilt step Δα = c·b, ("velocity", c) for δv(0) = c·b
+    forcing: tuple = ("", 0)
 
 
 def horizontal_amplitude():
@@ -159,7 +162,7 @@ def check_first_peak_is_global(row, R=6.371e6, g=9.81, points=2001):
     return bool(np.max(f(ts)) <= float(row.peak["worst"].subs(vals)) * (1 + 1e-12))
 
 
-def _row(key, sensor, error, manoeuvre, mechanism, response, unit):
+def _row(key, sensor, error, manoeuvre, mechanism, response, unit, forcing):
     response = oriented(response)
     peak, when = maximise(response)
     bnd = {h: _solve_bound(peak[h]) for h in HORIZONS}
@@ -169,7 +172,7 @@ def _row(key, sensor, error, manoeuvre, mechanism, response, unit):
         bnd["worst"] = bnd["outage"]
         when["worst"] = S.t_out
         peak["worst"] = peak["outage"]
-    return Row(key, sensor, error, manoeuvre, mechanism, response, peak, bnd, when, unit)
+    return Row(key, sensor, error, manoeuvre, mechanism, response, peak, bnd, when, unit, forcing)
 
 
 @lru_cache(maxsize=None)
@@ -192,7 +195,7 @@ def rows(turn_angle=sp.pi):
         "gyro.drift", "gyro", "drift Δω",
         "straight level flight on the initial heading",
         "the horizontal drift turns the computed vertical at δω; δr grows as R·δω·(t − sin νt/ν)",
-        sol["dr"], "rad/s")
+        sol["dr"], "rad/s", ("drift", sp.simplify(box / b)))
 
     # gyro scale factor and misalignment: tilt left by roll-in, turn, roll-out
     for kind, label in (("scale_factor", "scale factor δkω"), ("misalignment", "misalignment ϖ")):
@@ -203,7 +206,7 @@ def rows(turn_angle=sp.pi):
             "straight flight after a coordinated heading turn at bank γ",
             ("roll-in, turn and roll-out rates, scaled (or cross-coupled) by the gyro "
              "errors, leave a tilt step Δα = " + sp.latex(coef) + "·b"),
-            sol["dr"], "1" if kind == "scale_factor" else "rad")
+            sol["dr"], "1" if kind == "scale_factor" else "rad", ("tilt", coef))
 
     # accelerometer bias and misalignment: levelled, then revealed by the turn
     for kind, errs, label in (("bias", S.accel_bias, "bias Δa"),
@@ -223,7 +226,7 @@ def rows(turn_angle=sp.pi):
             f"accel.{kind}", "accel", label,
             "straight flight after a heading turn",
             "levelling hides the error in a tilt; the turn rotates the error against the tilt",
-            sol["dr"], "m/s^2" if kind == "bias" else "rad")
+            sol["dr"], "m/s^2" if kind == "bias" else "rad", ("tilt", sp.simplify(worst / S.g / b)))
 
     # accelerometer scale factor: a speed change dV leaves a velocity step;
     # so does a heading turn (its centripetal specific force is read by the
@@ -241,7 +244,7 @@ def rows(turn_angle=sp.pi):
         "straight flight after a speed change dV or a heading turn at speed V, whichever is larger",
         ("the X accelerometer integrates (1 − δk)·dV in the speed change, the normal (Y) "
          "accelerometer (1 − δk) times the turn's velocity chord 2V·sin(Δψ/2): a velocity step"),
-        sol["dr"], "1")
+        sol["dr"], "1", ("velocity", sp.Max(step_speed, step_turn)))
     return out
 
 

@@ -96,42 +96,19 @@ def _rhs():
     return f
 
 
-@lru_cache(maxsize=None)
 def forcing_per_unit(key: str):
     """The row's forcing of the channel per unit error magnitude, as SymPy.
 
-    Recomputed from the manoeuvre models (as :mod:`derivations.bounds` does):
-    returns ``(kind, coefficient)`` with kind ``'drift'`` (δω = c·b),
-    ``'tilt'`` (Δα = c·b) or ``'velocity'`` (δv(0) = c·b); ``c`` may contain
-    γ, g and dV. 180° turn.
+    Taken from the derivation (``bounds.rows()[key].forcing``, built there from
+    the manoeuvre models of :mod:`derivations.turn` and
+    :mod:`derivations.sensor_models`), so the mathematics lives in one place:
+    ``(kind, coefficient)`` with kind ``'drift'`` (δω = c·b), ``'tilt'``
+    (Δα = c·b) or ``'velocity'`` (δv(0) = c·b). What this module checks
+    independently is the channel's response to it: the ODE integration against
+    the closed form. 180° turn.
     """
-    from .bounds import horizontal_amplitude
-    from .sensor_models import error_lines
-    from .turn import manoeuvre_tilt, residual_after_heading_change, worst_case_norm
-    b = S.bound
-    if key == "gyro.drift":
-        return "drift", horizontal_amplitude()[1] / b
-    if key in ("gyro.scale_factor", "gyro.misalignment"):
-        kind = key.split(".")[1]
-        return "tilt", worst_case_norm(list(manoeuvre_tilt(kind, sp.pi).values()))
-    if key in ("accel.bias", "accel.misalignment"):
-        errs = S.accel_bias if key == "accel.bias" else S.accel_mis
-        _, mag2 = residual_after_heading_change(sp.pi)
-        keep = set(errs.values())
-        others = {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_scale.values())
-                  + list(S.accel_mis.values()) if s not in keep}
-        mag2 = mag2.subs(others)
-        amp = sp.sqrt(sp.factor(mag2)).subs({s: b for s in mag2.free_symbols & keep})
-        return "tilt", sp.simplify(amp / S.g / b)
-    if key == "accel.scale_factor":
-        from .turn import turn_velocity_step
-        line_x = error_lines("accel")["X"]
-        c = sp.Abs(sp.diff(line_x, S.a["X"]) * S.dV).subs(
-            {s: 0 for s in list(S.accel_bias.values()) + list(S.accel_mis.values())})
-        c = c.subs(S.accel_scale["X"], b)
-        turn = worst_case_norm(list(turn_velocity_step(sp.pi).values()))
-        return "velocity", sp.Max(sp.simplify(c / b), turn)
-    raise KeyError(key)
+    from .bounds import rows
+    return rows()[key].forcing
 
 
 def _num(expr, p: Parameters, extra=None):
