@@ -6,7 +6,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-$(shell cat requirements.txt pyproject.toml | sha256sum | cut -c1-12)
-JB_FLAGS := -W -n --keep-going
+# --all: parameters.yml and derivations/ are not Sphinx sources, so an
+# incremental build would keep pages computed from an old parameter file;
+# every build re-reads (and so re-executes) every page.
+JB_FLAGS := -W -n --keep-going --all
 
 .PHONY: book test env sysdeps notebooks codegen bench pdf clean
 

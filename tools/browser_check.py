@@ -278,18 +278,19 @@ class BookBrowser:
             figs = page.locator("article img")
             for i in range(figs.count()):
                 # the image with a margin of the page around it, so the
-                # screenshot shows how it sits on the theme's background
-                box = figs.nth(i).evaluate(
-                    """img => { const r = img.getBoundingClientRect();
-                               return {x: r.left + window.scrollX,
-                                       y: r.top + window.scrollY,
-                                       width: r.width, height: r.height}; }""")
-                if box["width"] < 1:
+                # screenshot shows how it sits on the theme's background.
+                # Scroll it into the viewport and clip in viewport
+                # coordinates: a full-page capture resizes the viewport and
+                # can reflow the page between measuring and capturing.
+                fig = figs.nth(i)
+                fig.scroll_into_view_if_needed()
+                page.wait_for_timeout(100)
+                box = fig.bounding_box()
+                if not box or box["width"] < 1:
                     continue
                 m = 40
                 page.screenshot(
                     path=str(outdir / f"{stem}-{mode}-fig{i + 1}.png"),
-                    full_page=True,
                     clip={"x": max(box["x"] - m, 0), "y": max(box["y"] - m, 0),
                           "width": box["width"] + 2 * m,
                           "height": box["height"] + 2 * m})

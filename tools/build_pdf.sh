@@ -19,7 +19,7 @@ root=$(pwd)
 
 JB=${JB:-$root/.venv/bin/jupyter-book}
 PATH_OUTPUT=${PATH_OUTPUT:-$root}
-JB_FLAGS=${JB_FLAGS:--n --keep-going}
+JB_FLAGS=${JB_FLAGS:--n --keep-going --all}
 build=$PATH_OUTPUT/_build
 
 for tool in xelatex latexmk; do
