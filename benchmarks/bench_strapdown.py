@@ -16,6 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from derivations import strapdown as sd  # noqa: E402
+from strapdown_counter import count_strapdown_runs  # noqa: E402
 
 
 def main():
@@ -24,19 +25,7 @@ def main():
     ap.add_argument("--t-after", type=float, default=2700.0)
     args = ap.parse_args()
 
-    stats = {"runs": 0, "sim_s": 0.0}
-    orig_run = sd._run
-
-    def counting_run(trajectory, *a, **k):
-        stats["runs"] += 1
-        stats["sim_s"] += trajectory.duration
-        return orig_run(trajectory, *a, **k)
-
-    sd._run = counting_run
-    # warm up numba JIT so it does not pollute row 1
-    sd.simulate_error(sd.row_trajectory(1, dt=1.0, outage=20.0), "gyro", "bias",
-                      0, 1e-6)
-    stats.update(runs=0, sim_s=0.0)
+    stats = count_strapdown_runs(sd)   # also warms up numba's JIT
 
     print(f"dt = {args.dt} s ({1 / args.dt:g} Hz), t_after = {args.t_after} s")
     hdr = (f"{'row':>3} {'sensor':6} {'kind':12} {'paper':>10} {'unit':6} "

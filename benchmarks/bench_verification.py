@@ -14,6 +14,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from derivations import params, spec, strapdown as sd, verification as V  # noqa: E402
+from strapdown_counter import count_strapdown_runs  # noqa: E402
 
 
 def main():
@@ -22,18 +23,9 @@ def main():
     args = ap.parse_args()
     P = params.load()
 
-    stats = {"runs": 0, "sim_s": 0.0}
-    orig_run = sd._run
-
-    def counting_run(trajectory, *a, **k):
-        stats["runs"] += 1
-        stats["sim_s"] += trajectory.duration
-        return orig_run(trajectory, *a, **k)
-
-    sd._run = counting_run
     # warm-up: numba JIT and SymPy derivation, kept out of the timings
     t0 = time.perf_counter()
-    sd.simulate_error(sd.row_trajectory(1, dt=1.0, outage=20.0), "gyro", "bias", 0, 1e-6)
+    stats = count_strapdown_runs(sd)
     from derivations.bounds import rows
     rows()
     print(f"warm-up (numba JIT + SymPy rows): {time.perf_counter() - t0:.1f} s")

@@ -52,7 +52,7 @@ class Row:
     si_unit: str
     #: the manoeuvre's forcing of the channel per unit error: ("drift", c) for
     #: δω = c·b, ("tilt", c) for a tilt step Δα = c·b, ("velocity", c) for δv(0) = c·b
-    forcing: tuple = ("", 0)
+    forcing: tuple
 
 
 def horizontal_amplitude():

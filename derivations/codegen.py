@@ -96,9 +96,11 @@ this file differs from what the derivation gives.
 Arguments (SI): delta_r [m], t_out [s], gamma [rad], dV [m/s], V [m/s], R [m], g [m/s^2].
 Every function accepts NumPy arrays (broadcast) as well as floats.
 """
+import math
+
 import numpy
 
-_XMS_COEFFS = tuple((-1) ** (k + 1) / float(__import__("math").factorial(2 * k + 1)) for k in range(1, 12))
+_XMS_COEFFS = tuple((-1) ** (k + 1) / float(math.factorial(2 * k + 1)) for k in range(1, 12))
 
 
 def _x_minus_sin(x):

@@ -18,6 +18,8 @@ import yaml
 
 UREG = pint.UnitRegistry()
 UREG.define("ppm = 1e-6 = _ = ppm")
+#: standard gravity, for µg ("ug0"): 1 g0 = 9.80665 m/s² by definition
+UREG.define("g0 = standard_gravity")
 Q_ = UREG.Quantity
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -134,23 +136,39 @@ class Parameters:
         return asdict(self)
 
 
+def read_quantity(text: str, where: str, hint: str, error=None):
+    """Read ``"2 nmi"``-style text as a pint quantity that carries a unit.
+
+    ``where`` names the field in the one-line error (of class ``error``,
+    default :class:`ParameterError`), ``hint`` the unit to suggest. Shared by
+    the parameter file and the products file.
+    """
+    error = error or ParameterError
+    try:
+        q = Q_(text)
+    except Exception:
+        raise error(f"{where}: cannot read {text!r} as a quantity with a unit") from None
+    if not isinstance(q, pint.Quantity) or str(q.units) == "dimensionless":
+        raise error(f"{where}: {text!r} has no unit; give it in {hint}")
+    return q
+
+
 def parse_quantity(field: str, text) -> float:
     """Parse ``"2 nmi"``-style text for ``field`` and return its SI magnitude."""
     section, unit, _check_fn, _rng = SPEC[field]
     if not isinstance(text, str):
         raise ParameterError(f"{section}.{field}: needs a value with a unit, e.g. \"1 {unit}\", got {text!r}")
-    try:
-        q = Q_(text)
-    except Exception:
-        raise ParameterError(f"{section}.{field}: cannot read {text!r} as a quantity with a unit") from None
-    if not isinstance(q, pint.Quantity) or (q.dimensionless and unit != "rad"):
-        raise ParameterError(f"{section}.{field}: {text!r} has no unit; give it in {unit}")
+    where = f"{section}.{field}"
+    q = read_quantity(text, where, "deg or rad" if unit == "rad" else unit)
+    # a ratio (%, ppm) is not a length, time, ...; nor an angle (pint counts
+    # rad as dimensionless, so a bare ratio would pass as radians)
+    if (q.dimensionless and unit != "rad") or (unit == "rad" and q.unitless):
+        raise ParameterError(f"{where}: {text!r} has no unit; give it in "
+                             f"{'deg or rad' if unit == 'rad' else unit}")
     try:
         value = q.to(unit).magnitude
     except pint.DimensionalityError:
         raise ParameterError(f"{section}.{field}: {text!r} is not convertible to {unit}") from None
-    if unit == "rad" and q.unitless:
-        raise ParameterError(f"{section}.{field}: {text!r} has no unit; give it in deg or rad")
     value = float(value)
     if not math.isfinite(value):
         raise ParameterError(f"{section}.{field}: {text!r} is not a finite number")

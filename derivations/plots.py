@@ -42,7 +42,7 @@ def channel_response(solution, p, title, extra=None, periods=2.0):
     return fig
 
 
-def tilt_rotation(theta_t, gamma_t, p, rate, t_end):
+def tilt_rotation(theta_t, gamma_t, p, t_end):
     """The pitch/roll error pair (δθ, δγ) rotating through a turn."""
     ts = np.linspace(0, t_end, 200)
     th = np.broadcast_to(_f(theta_t, p)(ts), ts.shape)

@@ -20,14 +20,12 @@ import pint
 import yaml
 
 from . import spec
-from .params import ROOT, UREG, Q_
+from .params import ROOT, read_quantity
 
 DEFAULT_FILE = ROOT / "products.yml"
 BIB_FILE = ROOT / "book" / "references.bib"
 GRADES = ("navigation", "tactical", "industrial", "consumer")
 ROW_KEYS = spec.ROW_KEYS
-if "g0" not in UREG:
-    UREG.define("g0 = 9.80665 m/s^2")
 NOT_PUBLISHED = "not published"
 MEETS, FAILS = "meets", "fails"
 
@@ -65,12 +63,7 @@ def convert(key: str, text: str, where: str) -> float:
     unit = spec.SI_UNIT[key]
     if not isinstance(text, str):
         raise ProductError(f"{where}: needs a value with a unit, e.g. \"1 {unit}\", or null; got {text!r}")
-    try:
-        q = Q_(text)
-    except Exception:
-        raise ProductError(f"{where}: cannot read {text!r} as a quantity with a unit") from None
-    if not isinstance(q, pint.Quantity) or str(q.units) == "dimensionless":
-        raise ProductError(f"{where}: {text!r} has no unit")
+    q = read_quantity(text, where, unit, ProductError)
     target = "dimensionless" if unit in ("1", "rad") else unit
     try:
         value = float(q.to(target).magnitude)

@@ -63,7 +63,7 @@ def display(key: str, value: float) -> str:
     if key in ("gyro.misalignment", "accel.misalignment"):
         return f"{Q_(value, 'rad').to('arcsec').magnitude:.3g}″"
     if key == "accel.bias":
-        return f"{value:.3g} m/s² ({value / 9.80665 * 1e6:.3g} µg)"
+        return f"{value:.3g} m/s² ({Q_(value, 'm/s^2').to('ug0').magnitude:.3g} µg)"
     if key == "accel.scale_factor":
         return f"{value * 100:.3g} %"
     raise KeyError(key)
@@ -78,7 +78,7 @@ def in_unit(key: str, value: float) -> tuple[float, str]:
     if key in ("gyro.misalignment", "accel.misalignment"):
         return Q_(value, "rad").to("arcsec").magnitude, "″"
     if key == "accel.bias":
-        return value / 9.80665 * 1e6, "µg"
+        return Q_(value, "m/s^2").to("ug0").magnitude, "µg"
     if key == "accel.scale_factor":
         return value * 100, "%"
     raise KeyError(key)

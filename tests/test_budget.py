@@ -6,20 +6,11 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 from derivations import budget as BU, params, spec
 
 ROOT = Path(__file__).resolve().parent.parent
 P = params.load(ROOT / "parameters.yml")
-
-
-def _write(tmp_path, mutate):
-    data = yaml.safe_load((ROOT / "parameters.yml").read_text())
-    mutate(data)
-    path = tmp_path / "p.yml"
-    path.write_text(yaml.safe_dump(data))
-    return path
 
 
 def test_equal_allocation_is_spec_over_sqrt6():
@@ -52,15 +43,15 @@ def test_weighted_shares_normalised_and_proportional():
     (lambda d: d["allocation"].update(method="weighted", weights=None), "allocation.weights"),
     (lambda d: d["allocation"].update(extra=1), "allocation.extra"),
 ])
-def test_bad_allocation_names_the_field(tmp_path, mutate, field):
+def test_bad_allocation_names_the_field(write_params, mutate, field):
     with pytest.raises(params.ParameterError) as exc:
-        params.load(_write(tmp_path, mutate))
+        params.load(write_params(mutate))
     msg = str(exc.value)
     assert msg.startswith(field + ":") and "\n" not in msg
 
 
-def test_allocation_section_is_optional(tmp_path):
-    p = params.load(_write(tmp_path, lambda d: d.pop("allocation")))
+def test_allocation_section_is_optional(write_params):
+    p = params.load(write_params(lambda d: d.pop("allocation")))
     assert p.allocation_method == "equal" and p.allocation_weights == ()
     with pytest.raises(params.ParameterError, match="^allocation.weights:"):
         BU.shares(p, "weighted")

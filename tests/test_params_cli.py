@@ -6,19 +6,10 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 from derivations import params, spec
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def _write(tmp_path, mutate):
-    data = yaml.safe_load((ROOT / "parameters.yml").read_text())
-    mutate(data)
-    path = tmp_path / "p.yml"
-    path.write_text(yaml.safe_dump(data))
-    return path
 
 
 def test_default_file_loads_in_si():
@@ -37,6 +28,7 @@ def test_default_file_loads_in_si():
     (lambda d: d["manoeuvres"].update(bank="90 deg"), "manoeuvres.bank"),
     (lambda d: d["manoeuvres"].update(bank="0 deg"), "manoeuvres.bank"),
     (lambda d: d["manoeuvres"].update(bank="30"), "manoeuvres.bank"),
+    (lambda d: d["manoeuvres"].update(bank="30 percent"), "manoeuvres.bank"),
     (lambda d: d["manoeuvres"].update(delta_v="0 m/s"), "manoeuvres.delta_v"),
     (lambda d: d["manoeuvres"].update(delta_v="200 m"), "manoeuvres.delta_v"),
     (lambda d: d["manoeuvres"].update(dellta_v="200 m/s"), "manoeuvres.dellta_v"),
@@ -44,8 +36,8 @@ def test_default_file_loads_in_si():
     (lambda d: d["requirement"].update(horizon="sometimes"), "requirement.horizon"),
     (lambda d: d.update(extra={"x": 1}), "extra"),
 ])
-def test_bad_file_names_the_field(tmp_path, mutate, field):
-    path = _write(tmp_path, mutate)
+def test_bad_file_names_the_field(write_params, mutate, field):
+    path = write_params(mutate)
     with pytest.raises(params.ParameterError) as exc:
         params.load(path)
     msg = str(exc.value)
