@@ -171,13 +171,18 @@ sphinx:
         \setcounter{secnumdepth}{0}
         \makeatletter
         \g@addto@macro\sphinxtableofcontentshook{\renewcommand{\contentsname}{Contents}}
-        % tables in a smaller type, and an identifier_with_underscores may
-        % break after an underscore, so wide output tables fit the page
+        % tables in a smaller type (\booktablesize: derivations.sphinx_ext
+        % sets a wide table in \scriptsize), an identifier_with_underscores
+        % may break after an underscore, and cells are set ragged right (no
+        % stretched word spaces in a narrow column), so tables fit the page
         \usepackage{etoolbox}
+        \newcommand{\booktablesize}{\footnotesize}
         \newcommand{\book@breakus}{\textunderscore\allowbreak}
-        \AtBeginEnvironment{tabulary}{\footnotesize\let\_\book@breakus}
-        \AtBeginEnvironment{longtable}{\footnotesize\let\_\book@breakus}
-        \AtBeginEnvironment{tabular}{\footnotesize\let\_\book@breakus}
+        \newcommand{\book@cellstart}{\raggedright\arraybackslash\leavevmode\nobreak\hskip\z@skip}
+        \newcommand{\book@table}{\booktablesize\let\_\book@breakus\let\sphinxAtStartPar\book@cellstart}
+        \AtBeginEnvironment{tabulary}{\book@table}
+        \AtBeginEnvironment{longtable}{\book@table}
+        \AtBeginEnvironment{tabular}{\book@table}
         \renewenvironment{sphinxthebibliography}[1]{%
           \let\book@chapter\chapter\renewcommand{\chapter}[2]{}%
           \let\book@acl\addcontentsline\renewcommand{\addcontentsline}[3]{}%

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import pandas as pd
 import sympy as sp
 from IPython.display import Markdown, Math
 from sympy.printing.latex import LatexPrinter
@@ -119,6 +120,11 @@ def md(text: str) -> Markdown:
     return Markdown(text)
 
 
+def _escape_pipes(value):
+    """A Markdown table cell's text with its pipes escaped (other values as they are)."""
+    return value.replace("|", "\\|") if isinstance(value, str) else value
+
+
 class Table:
     """A pandas DataFrame shown as HTML in the web book and as a Markdown
     (hence LaTeX) table in the PDF; its plain-text form is the DataFrame's.
@@ -131,17 +137,24 @@ class Table:
     def __init__(self, frame):
         self.frame = frame
 
+    def _numbered(self) -> bool:
+        # pandas' default 0, 1, 2, ... row labels: nothing a reader needs
+        return isinstance(self.frame.index, pd.RangeIndex) and self.frame.index.name is None
+
     def _repr_html_(self):
-        return self.frame.to_html()
+        return self.frame.to_html(index=not self._numbered())
 
     def _repr_markdown_(self):
         # the index as ordinary columns: a MultiIndex would print its labels
-        # as Python tuples ("('gyro', 'drift Δω')")
+        # as Python tuples ("('gyro', 'drift Δω')"); a "|" in a cell or a
+        # header ("peak |δr|") is escaped, or it would end the cell and the
+        # whole table would print as a paragraph of pipes
         frame = self.frame
-        if any(name is not None for name in frame.index.names):
+        named = any(name is not None for name in frame.index.names)
+        if named:
             frame = frame.reset_index()
-            return frame.to_markdown(index=False)
-        return frame.to_markdown()
+        frame = frame.rename(columns=_escape_pipes, index=_escape_pipes).map(_escape_pipes)
+        return frame.to_markdown(index=not (named or self._numbered()))
 
     def __repr__(self):
         return self.frame.to_string()

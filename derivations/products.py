@@ -288,3 +288,52 @@ def overall(df: pd.DataFrame, which: str) -> pd.Series:
         verdict_ = f"fails {n_fail}" if n_fail else "meets all published"
         out[name] = f"{verdict_} ({n_np} not published)" if n_np else verdict_
     return pd.Series(out, name=which)
+
+
+# pint's spelling of a datasheet unit -> the datasheet's own
+_PRINTED = ((r"\*\*0\.5", "^0.5"), (r"\bug0\b", "µg"), (r"\bmg0\b", "mg"))
+
+
+def printed(text: str) -> str:
+    """A figure as the datasheet prints it, from the file's pint spelling.
+
+    >>> printed("60 ug0/Hz**0.5"), printed("0.002 deg/hour**0.5")
+    ('60 µg/√Hz', '0.002 deg/√hour')
+    """
+    text = re.sub(r"([A-Za-z]+)\*\*0\.5", r"√\1", text)
+    for pattern, repl in _PRINTED:
+        text = re.sub(pattern, repl, text)
+    return text
+
+
+def _document(p) -> str:
+    doc = p.document
+    said = [doc[k] for k in ("number", "revision", "date") if doc[k] != NOT_STATED]
+    silent = [k for k in ("revision", "date") if doc[k] == NOT_STATED]
+    return (f"{doc['title']}, {', '.join(said)}"
+            + (f" ({' and '.join(silent)} not stated)" if silent else ""))
+
+
+def products_table(products) -> pd.DataFrame:
+    """Per product: grade and who assigns it, the document, and whether the
+    found text is the document itself or a page quoting it."""
+    return pd.DataFrame([{
+        "product": f"{p.manufacturer} {p.name}", "grade": p.grade, "grade from": p.grade_basis,
+        "document": _document(p),
+        "found text": "the document" if p.primary else "a page quoting it",
+    } for p in products]).set_index("product")
+
+
+def figures_table(products) -> pd.DataFrame:
+    """Every figure: its row, value in the row's display unit, as printed, its
+    kind and statistic, the page or table, and the file's note."""
+    rows = []
+    for p in products:
+        for k, f in p.figures.items():
+            kind = f.kind if f.statistic in f.kind else (
+                f"{f.kind} (statistic not stated)" if f.statistic == "not stated"
+                else f"{f.kind} ({f.statistic})")
+            rows.append({"product": f"{p.manufacturer} {p.name}", "row": label(k), "value": show(k, f.value),
+                         "as printed": printed(f.text), "kind (statistic)": kind,
+                         "page": f.page, "note": f.note or "–"})
+    return pd.DataFrame(rows).set_index("product")

@@ -14,8 +14,14 @@ being declared twice on every page.
 """
 from __future__ import annotations
 
+import math
+import re
+
 from docutils import nodes
 from sphinx.transforms.post_transforms import SphinxPostTransform
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
 
 HIDDEN_INPUT = {"input", "input+output", "all"}
 
@@ -42,19 +48,150 @@ class DropHiddenInput(SphinxPostTransform):
             source.parent.remove(source)
 
 
-class LongTablesFit(SphinxPostTransform):
-    """Long tables (more than 30 rows: LaTeX ``longtable``) get column widths.
+# --- tables that fit the page ------------------------------------------------
+# The PDF's text width (a4paper, 10pt, Sphinx's default geometry: 452.97 pt)
+# and what each column loses to its padding (2 \tabcolsep = 12 pt).
+TEXT_WIDTH_PT = 452.97
+COLUMN_PAD_PT = 12.0
+# Tables are set in \footnotesize (8 pt; \booktablesize in _config.yml's
+# preamble). Conservative advance widths per character at that size
+# (FreeSerif body text averages 3.6 pt, its digits 4 pt; FreeSans Bold
+# headers and FreeMono literals 4.8 pt), so an estimate errs towards a wider
+# column.
+CHAR_PT = {"body": 4.0, "head": 4.8, "literal": 4.8}
+# the sizes a table may be set in: \footnotesize, or \scriptsize (7 pt) when
+# its words do not fit at 8 pt
+SIZES = ((1.0, None), (7 / 8, r"\scriptsize"))
+# a table estimated taller than this is set as a longtable (it may break
+# across pages; the text height is 700.5 pt): the baseline skip of
+# \footnotesize and what a row adds (its rule and padding)
+TALL_PT = 450.0
+LINE_PT = 9.5
+ROW_PAD_PT = 4.0
+# a number and its unit ("0.0035 °/h", "6.7 min") stay on one line
+NUMBER_UNIT = re.compile(r"(?<=\d) (?=[^\s\d(–-][^\s]{0,8}(?:[\s,;:)]|$))")
 
-    Without widths Sphinx gives a longtable ``l`` columns, which never wrap,
-    so a wide output table runs off the page. Each column gets a share of the
-    text width by the length of its longest cell (at least 6 %).
+
+def _pieces(entry: nodes.Element, head: bool):
+    """(text, pt per character) of each text run of a table cell."""
+    for text in entry.findall(nodes.Text):
+        style = ("literal" if any(isinstance(a, nodes.literal) for a in _ancestors(text, entry))
+                 else "head" if head else "body")
+        yield str(text), CHAR_PT[style]
+
+
+def _ancestors(node: nodes.Node, stop: nodes.Node):
+    node = node.parent
+    while node is not None and node is not stop:
+        yield node
+        node = node.parent
+
+
+def cell_widths(entry: nodes.Element, head: bool) -> tuple[float, float]:
+    """(longest unbreakable word, whole text on one line) of a cell, in pt.
+
+    A word is what lies between blanks; it is not hyphenated in the estimate
+    (numbers, units and literals never are), so the minimum errs wide.
+    """
+    word = line = current = 0.0
+    for text, pt in _pieces(entry, head):
+        for i, part in enumerate(text.split(" ")):
+            if i:                       # a blank: the word before it ends
+                word, current = max(word, current), 0.0
+                line += pt
+            current += len(part) * pt
+            line += len(part) * pt
+    return max(word, current), line
+
+
+def fit_columns(minimum: list[float], natural: list[float],
+                width: float = TEXT_WIDTH_PT, pad: float = COLUMN_PAD_PT):
+    """Column widths (pt, padding included) and a font scale for a table.
+
+    Every column gets at least its longest word; what is left of the text
+    width goes to the columns by how much more than that their longest
+    cell needs. When the words alone do not fit at 8 pt, the
+    smaller size of :data:`SIZES` is taken. Returns
+    ``(widths, scale, size_command)``; ``size_command`` is None at the
+    tables' own size.
+    Raises ValueError when not even the smallest size fits (the build's
+    overfull check would fail on it anyway; this says which table).
+    """
+    room = width - pad * len(minimum)
+    for scale, command in SIZES:
+        lo = [scale * m for m in minimum]
+        hi = [max(scale * n, l) for n, l in zip(natural, lo)]
+        if sum(lo) <= room:
+            break
+    else:
+        raise ValueError(f"the longest words of the columns need {sum(minimum):.0f} pt at 8 pt,"
+                         f" more than the {room:.0f} pt of the text width even at {scale:g} of the size")
+    spare = room - sum(lo)
+    want = [h - l for h, l in zip(hi, lo)]
+    if sum(want) <= spare:              # every cell fits on one line: no wrapping
+        extra = [w + (spare - sum(want)) / len(want) for w in want]
+    else:
+        extra = [spare * w / sum(want) for w in want]
+    return [l + e + pad for l, e in zip(lo, extra)], scale, command
+
+
+def table_height(cells, widths, scale: float = 1.0) -> float:
+    """Estimated height (pt) of a table whose cells' (word, line) widths are
+    ``cells`` (rows of :func:`cell_widths`), set in columns ``widths`` (pt,
+    padding included) at ``scale`` of the tables' size."""
+    height = 0.0
+    for row in cells:
+        lines = max(math.ceil(scale * line / max(w - COLUMN_PAD_PT, 1.0)) or 1
+                    for (_, line), w in zip(row, widths))
+        height += lines * LINE_PT * scale + ROW_PAD_PT
+    return height
+
+
+def join_number_units(table: nodes.Element) -> None:
+    """A number and the unit after it are joined by a no-break space in
+    every cell (not in literals), so "0.0035 °/h" never breaks in two."""
+    for text in list(table.findall(nodes.Text)):
+        if isinstance(text.parent, nodes.literal):
+            continue
+        joined = NUMBER_UNIT.sub("\u00a0", str(text))
+        if joined != str(text):
+            text.parent.replace(text, nodes.Text(joined))
+
+
+def fits_one_line(natural: list[float], width: float = TEXT_WIDTH_PT,
+                  pad: float = COLUMN_PAD_PT) -> bool:
+    """Does every cell fit on one line (``natural``: each column's longest
+    cell, header included)? Then tabulary sets the table at its natural
+    widths and nothing wraps."""
+    return sum(natural) <= width - pad * len(natural)
+
+
+class TablesFit(SphinxPostTransform):
+    """Tables of the PDF whose cells wrap get column widths.
+
+    Sphinx sets a table without widths with ``tabulary``, which shares the
+    text width by the length of each column's longest cell and never looks
+    at its longest *word*: a narrow column of numbers under a long header,
+    or a column of code literals, then runs over its neighbour (or, where
+    it can, is hyphenated: "sen-sor"). A long table (more than 30 rows:
+    ``longtable``) gets ``l`` columns, which never wrap. Every table whose
+    cells do not all fit on one line (:func:`fits_one_line`) and every long
+    table get their widths here: each column its longest word, the rest
+    shared by what the cells need beyond it (:func:`fit_columns`), in a
+    smaller size when the words alone are wider than the page; a table
+    estimated taller than :data:`TALL_PT` becomes a ``longtable`` that may
+    break across pages (:func:`table_height`). A number and its unit are
+    joined first (:func:`join_number_units`). The estimate is conservative;
+    the PDF build still counts overfull boxes and fails on any wider or
+    taller than 5 pt (``tools/build_pdf.sh``).
     """
 
     default_priority = 910
     builders = ("latex",)
 
     def run(self, **kwargs) -> None:
-        for table in self.document.findall(nodes.table):
+        for table in list(self.document.findall(nodes.table)):
+            join_number_units(table)
             if "colwidths-given" in table["classes"]:
                 continue
             groups = [g for g in table.children if isinstance(g, nodes.tgroup)]
@@ -62,17 +199,41 @@ class LongTablesFit(SphinxPostTransform):
                 continue
             group = groups[0]
             specs = [c for c in group.children if isinstance(c, nodes.colspec)]
-            rows = list(group.findall(nodes.row))
-            if len(rows) <= 30 or not specs:
+            rows = [(row, isinstance(row.parent, nodes.thead)) for row in group.findall(nodes.row)]
+            if not specs or any(len(row.children) != len(specs) for row, _ in rows):
+                continue                # spanned cells: leave them to Sphinx
+            # a header may wrap: its words count towards a column's minimum,
+            # its length not towards the share of the width
+            minimum = [0.0] * len(specs)
+            natural = [0.0] * len(specs)
+            whole = [0.0] * len(specs)
+            cells = []
+            for row, head in rows:
+                cells.append([cell_widths(entry, head) for entry in row.children])
+                for i, (word, line) in enumerate(cells[-1]):
+                    minimum[i] = max(minimum[i], word)
+                    whole[i] = max(whole[i], line)
+                    if not head:
+                        natural[i] = max(natural[i], line)
+            long = len(rows) > 30 or "longtable" in table["classes"]
+            if not long and fits_one_line(whole):
                 continue
-            longest = [1] * len(specs)
-            for row in rows:
-                for i, entry in enumerate(row.children[:len(specs)]):
-                    longest[i] = max(longest[i], min(len(entry.astext()), 40))
-            total = sum(longest)
-            for spec, n in zip(specs, longest):
-                spec["colwidth"] = max(6, round(100 * n / total))
+            try:
+                widths, scale, command = fit_columns(minimum, natural)
+            except ValueError as err:
+                logger.warning("table does not fit the PDF's page: %s", err, location=table)
+                continue
+            if not long and table_height(cells, widths, scale) > TALL_PT:
+                table["classes"].append("longtable")    # may break across pages
+            for spec, w in zip(specs, widths):
+                spec["colwidth"] = max(1, round(10 * w))
             table["classes"].append("colwidths-given")
+            if command:
+                parent = table.parent
+                at = parent.index(table)
+                parent.insert(at + 1, nodes.raw("", "\\endgroup\n", format="latex"))
+                parent.insert(at, nodes.raw(
+                    "", "\\begingroup\\renewcommand{\\booktablesize}{%s}\n" % command, format="latex"))
 
 
 class SolutionsAtTheEnd(SphinxPostTransform):
@@ -82,7 +243,8 @@ class SolutionsAtTheEnd(SphinxPostTransform):
     post-transform (after sphinx-exercise's own, which title each solution
     "Solution to Exercise N") moves every solution out of its chapter into a
     chapter "Solutions to the exercises" placed before the bibliography, in
-    the order of the book. The HTML keeps them under their exercises (folded).
+    the order of the book, each on one page (a minipage). The HTML keeps
+    them under their exercises (folded).
     """
 
     default_priority = 900
@@ -99,7 +261,11 @@ class SolutionsAtTheEnd(SphinxPostTransform):
         chapter += nodes.title("", "Solutions to the exercises")
         for sol in solutions:
             sol.parent.remove(sol)
+            # each solution is short: kept on one page (a framed box split
+            # after a displayed equation ran into the footer)
+            chapter += nodes.raw("", "\\par\\noindent\\begin{minipage}{\\linewidth}\n", format="latex")
             chapter += sol
+            chapter += nodes.raw("", "\\end{minipage}\\par\\medskip\n", format="latex")
         top = [n for n in self.document.findall(nodes.section)
                if not isinstance(n.parent, nodes.section)]
         bib = [n for n in top if n.children and isinstance(n[0], nodes.title)
@@ -132,7 +298,7 @@ def drop_duplicate_inline_scripts(app, env, docnames) -> None:
 def setup(app):
     app.add_post_transform(DropHiddenInput)
     app.add_post_transform(SolutionsAtTheEnd)
-    app.add_post_transform(LongTablesFit)
+    app.add_post_transform(TablesFit)
     # after sphinx-thebe's own handler (priority 500)
     app.connect("env-before-read-docs", drop_duplicate_inline_scripts, priority=900)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

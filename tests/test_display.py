@@ -56,3 +56,21 @@ def test_tables_and_verdicts_print_no_python_repr():
     text = D.verdicts([c, D.compare("y", S.da, 2 * S.da)]).data
     assert "[" not in text and "PASS" not in text and "FAIL" not in text
     assert c.agreement == "matches" and c.verdict == "PASS"
+
+
+def test_markdown_table_escapes_pipes_so_it_stays_a_table():
+    from markdown_it import MarkdownIt
+    frame = pd.DataFrame({"peak |δr|": ["8.38 m", "a | b"], "at": ["10.0 min", "49.0 min"]},
+                         index=pd.Index(["straight", "turn"], name="flight"))
+    html = MarkdownIt("commonmark").enable("table").render(D.Table(frame)._repr_markdown_())
+    assert html.count("<tr>") == 3                       # header + two rows: a table
+    assert "<th" in html and ">peak |δr|</th>" in html
+    assert ">a | b</td>" in html
+
+
+def test_tables_leave_out_pandas_row_numbers():
+    numbered = D.Table(pd.DataFrame({"sensor": ["gyro", "accel"], "bound": ["1 °/h", "2 µg"]}))
+    assert "| 0 " not in numbered._repr_markdown_() and "<th>0</th>" not in numbered._repr_html_()
+    assert numbered._repr_markdown_().splitlines()[0].startswith("| sensor")
+    labelled = D.Table(pd.DataFrame({"bound": ["1 °/h"]}, index=["gyro drift"]))
+    assert "gyro drift" in labelled._repr_markdown_() and "gyro drift" in labelled._repr_html_()

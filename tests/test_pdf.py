@@ -90,3 +90,25 @@ def test_pdf_structure():
     sol = tex.index("\\chapter{Solutions to the exercises}")
     assert all(m.start() > sol for m in re.finditer(r"\\begin\{sphinxadmonition\}\{note\}\{Solution", tex)) \
         or "Solution to" not in tex[:sol]
+
+
+def raw_tex_in_prose(tex: str) -> list[str]:
+    """TeX that the LaTeX writer escaped into printed text (``\\$``,
+    ``\\textbackslash{}times``): math or markup that reached a page as
+    characters. Code (Verbatim blocks, inline literals) may show TeX."""
+    text = re.sub(r"\\begin\{sphinxVerbatim\}.*?\\end\{sphinxVerbatim\}", "", tex, flags=re.S)
+    text = re.sub(r"\\sphinxupquote\{(?:\\[{}]|\{\}|[^{}])*\}", "", text)
+    return [text[max(0, m.start() - 50):m.end() + 20].replace("\n", " ")
+            for m in re.finditer(r"\\textbackslash\{\}[A-Za-z]{2,}|\\\$", text)]
+
+
+def test_raw_tex_detector_finds_escaped_math_not_code():
+    assert raw_tex_in_prose(r"error is \$1.6 \textbackslash{}times 10\$ of") != []
+    assert raw_tex_in_prose(r"read in \textbackslash{}texttt hg\_model docs") != []
+    assert raw_tex_in_prose(r"type \sphinxcode{\sphinxupquote{\textbackslash{}delta\_r}} here") == []
+    assert raw_tex_in_prose("\\begin{sphinxVerbatim}\n\\textbackslash{}frac \\$\n\\end{sphinxVerbatim}") == []
+
+
+@pytest.mark.skipif(not TEX.is_file(), reason="no _build/latex/book.tex: run `make pdf` (make test does)")
+def test_no_raw_tex_printed_in_the_pdf():
+    assert raw_tex_in_prose(_tex_text()) == []

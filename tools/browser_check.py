@@ -159,8 +159,9 @@ async () => {
              + 'mjx-assistive-mml';
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   // \( \) \[ \] $$ \begin{, a $ right before a TeX command ($\frac),
-  // or a TeX command taking an argument (\frac{, \sqrt{)
-  const raw = /\\\(|\\\)|\\\[|\\\]|\$\$|\\begin\{|\$\s*\\[A-Za-z]|\\[A-Za-z]+\{/;
+  // a TeX command taking an argument (\frac{, \sqrt{), a bare TeX word
+  // (\times, \texttt) or a $ right before a number ($1.6 \times 10^{-10}$)
+  const raw = /\\\(|\\\)|\\\[|\\\]|\$\$|\\begin\{|\$\s*\\[A-Za-z]|\\[A-Za-z]+\{|\\[A-Za-z]{2,}\b|\$-?\d/;
   let n, rawCount = 0;
   while ((n = walker.nextNode())) {
     const parent = n.parentElement;

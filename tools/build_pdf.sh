@@ -9,8 +9,9 @@
 # Fails when xelatex reports a missing glyph ("Missing character"), so a
 # Greek or Cyrillic letter, a degree or an arcsecond sign that the font lacks
 # cannot silently vanish from the PDF; and when a line or table is more than
-# OVERFULL_PT (5 pt) wider than the text, listed per page of the book (a page
-# in OVERFULL_ALLOWED, space-separated docnames, is reported but tolerated).
+# OVERFULL_PT (5 pt) wider than the text, or a box taller than the page,
+# listed per page of the book (a page in OVERFULL_ALLOWED, space-separated
+# docnames, is reported but tolerated; it is empty).
 #
 # Needs TeX Live and the fonts: tools/install_system_deps.sh --pdf-only
 # Env: JB (jupyter-book executable), PATH_OUTPUT (where _build goes; default:
@@ -78,33 +79,43 @@ if grep -qE "^! |LaTeX Error" "$log"; then
   grep -E -A3 "^! |LaTeX Error" "$log" >&2
   exit 1
 fi
-# overfull boxes wider than OVERFULL_PT, per page (docname) of the book:
-# the log's "at lines N--M" are lines of book.tex, and each page starts with
-# \label{\detokenize{<docname>::doc}}
-# Pages still being rewritten by their owners, tolerated until they are
-# clean (the lead empties this list): 07/08/09/errata (lead, issue 10);
-# 10_products (issue 12: cells such as "7.2e+04 °/h: fails" do not wrap).
-OVERFULL_ALLOWED=${OVERFULL_ALLOWED-notebooks/08_verification notebooks/10_products notebooks/lab_strapdown notebooks/my_imu}
+# overfull boxes wider (or taller) than OVERFULL_PT, per page (docname) of
+# the book: the log's "at lines N--M" / "at line N" are lines of book.tex,
+# and each page starts with \label{\detokenize{<docname>::doc}}; a box that
+# overflows while a page is being shipped out (a table taller than the page)
+# is named by the PDF page the log was writing ([N]).
+# A page in OVERFULL_ALLOWED (space-separated docnames) is reported but
+# tolerated; the list is empty: every table and line of the book fits.
+OVERFULL_ALLOWED=${OVERFULL_ALLOWED-}
 "$root/.venv/bin/python" - "$tex" "$log" "${OVERFULL_PT:-5}" "$OVERFULL_ALLOWED" <<'PY' || exit 1
 import collections, re, sys
 tex_path, log_path, limit, allowed = sys.argv[1], sys.argv[2], float(sys.argv[3]), set(sys.argv[4].split())
-starts = [(i, m.group(1)) for i, line in enumerate(open(tex_path, encoding="utf-8"), 1)
-          for m in [re.search(r"\\label\{\\detokenize\{([^}]*)::doc\}\}", line)] if m]
+starts = [(i, m.group(1) or m.group(2)) for i, line in enumerate(open(tex_path, encoding="utf-8"), 1)
+          for m in [re.search(r"\\label\{\\detokenize\{([^}]*)::doc\}\}"
+                              r"|\\chapter\{(Solutions to the exercises)\}", line)] if m]
 log = open(log_path, encoding="utf-8", errors="replace").read()
 count = collections.Counter()
-for m in re.finditer(r"Overfull \\hbox \(([\d.]+)pt too wide\) .*?at lines (\d+)--", log):
-    if float(m.group(1)) > limit:
-        line = int(m.group(2))
+pattern = (r"Overfull \\([hv])box \(([\d.]+)pt too (?:wide|high)\) "
+           r"(?:[^\n]*?at lines? (\d+)|has occurred while \\output is active)")
+for m in re.finditer(pattern, log):
+    if float(m.group(2)) <= limit:
+        continue
+    if m.group(3):
+        line = int(m.group(3))
         page = ([d for i, d in starts if i <= line] or ["(front matter)"])[-1]
-        count[page] += 1
+    else:
+        shipped = re.findall(r"\[(\d+)", log[:m.start()])
+        page = f"printed page {int(shipped[-1]) + 1 if shipped else 1} (a box taller than the page)"
+    count[page] += 1
 for page, n in sorted(count.items()):
     print(f"build_pdf: {n} overfull box(es) > {limit:g} pt in {page}"
           + (" (tolerated: OVERFULL_ALLOWED)" if page in allowed else ""))
 bad = {p: n for p, n in count.items() if p not in allowed}
 if bad:
-    print(f"build_pdf: {sum(bad.values())} overfull box(es) wider than {limit:g} pt", file=sys.stderr)
+    print(f"build_pdf: {sum(bad.values())} overfull box(es) wider or taller than {limit:g} pt",
+          file=sys.stderr)
     sys.exit(1)
-print(f"build_pdf: no overfull box wider than {limit:g} pt"
+print(f"build_pdf: no overfull box wider or taller than {limit:g} pt"
       + (" outside OVERFULL_ALLOWED" if count else ""))
 PY
 undefined=$(grep -cE "Reference .* undefined|Citation .* undefined" "$log" || true)

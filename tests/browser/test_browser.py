@@ -178,6 +178,15 @@ def test_checker_fails_when_mathjax_is_missing(book_browser, workdir, sample_pag
     assert any("raw TeX" in p for p in new), new
 
 
+def test_checker_fails_on_dollar_math_left_as_text(book_browser, workdir, sample_page):
+    # an inline glue of Markdown math parsed without dollarmath, and a bib
+    # note's \texttt, reach the page as characters
+    bad = r"<p>the closed form is $1.6 \times 10^{-10}$ of the peak</p><p>read in \texttt hg_model</p>"
+    new = _new_problems(book_browser, workdir, sample_page,
+                        lambda html: html.replace("</article>", bad + "</article>", 1))
+    assert sum("raw TeX" in p for p in new) >= 2, new
+
+
 def test_checker_fails_on_a_tex_error(book_browser, workdir, sample_page):
     bad = ('<div class="math notranslate nohighlight">'
            r"\[\frac{\delta r}\]</div>")

@@ -1,0 +1,88 @@
+"""The PDF's table layout (derivations.sphinx_ext): every column at least its
+longest word, the widths filling the text width, a smaller size only when
+the words need it, number and unit kept together, tall tables allowed to
+break across pages. The PDF build itself counts overfull boxes
+(tools/build_pdf.sh); these tests pin the rules that keep it at none.
+"""
+import pytest
+from docutils import nodes
+
+from derivations import sphinx_ext as X
+
+
+def _entry(*parts):
+    """A table cell of text runs; a ('literal', text) part is inline code."""
+    para = nodes.paragraph()
+    for part in parts:
+        if isinstance(part, tuple):
+            para += nodes.literal(part[1], part[1])
+        else:
+            para += nodes.Text(part)
+    return nodes.entry("", para)
+
+
+def test_cell_widths_longest_word_and_line():
+    word, line = X.cell_widths(_entry("ab abcdef a"), head=False)
+    assert word == pytest.approx(6 * X.CHAR_PT["body"])
+    assert line == pytest.approx(11 * X.CHAR_PT["body"])
+    # a literal is wider per character, and a header wider than body text
+    lit, _ = X.cell_widths(_entry(("literal", "abcdef")), head=False)
+    head, _ = X.cell_widths(_entry("abcdef"), head=True)
+    assert lit > word and head > word
+
+
+def test_cell_widths_word_runs_across_text_nodes():
+    # "ab" + literal "cd" without a blank between them is one word
+    word, _ = X.cell_widths(_entry("ab", ("literal", "cd")), head=False)
+    assert word == pytest.approx(2 * X.CHAR_PT["body"] + 2 * X.CHAR_PT["literal"])
+
+
+@pytest.mark.parametrize("minimum,natural", [
+    ([30, 20, 60], [300, 40, 900]),
+    ([10, 10, 10, 10], [20, 20, 20, 20]),      # no wrapping needed
+    ([80, 70, 60, 50, 40], [400, 300, 200, 100, 50]),
+])
+def test_fit_columns_every_word_fits_and_the_width_is_filled(minimum, natural):
+    widths, scale, command = X.fit_columns(minimum, natural)
+    assert sum(widths) == pytest.approx(X.TEXT_WIDTH_PT)
+    for w, m in zip(widths, minimum):
+        assert w - X.COLUMN_PAD_PT >= scale * m - 1e-9
+    assert (scale, command) == (1.0, None)
+
+
+def test_fit_columns_shrinks_only_when_the_words_need_it():
+    room = X.TEXT_WIDTH_PT - 4 * X.COLUMN_PAD_PT
+    words = [room / 4 * 1.05] * 4                  # 5 % too wide at 8 pt
+    widths, scale, command = X.fit_columns(words, [2 * w for w in words])
+    assert scale < 1 and command == r"\scriptsize"
+    assert all(w - X.COLUMN_PAD_PT >= scale * m - 1e-9 for w, m in zip(widths, words))
+    with pytest.raises(ValueError, match="longest words"):
+        X.fit_columns([room] * 4, [room] * 4)      # not even at 7 pt
+
+
+def test_fit_columns_shares_by_what_a_column_needs_beyond_its_word():
+    widths, _, _ = X.fit_columns([20, 20], [1000, 200])
+    assert widths[0] > widths[1]
+
+
+def test_fits_one_line():
+    room = X.TEXT_WIDTH_PT - 2 * X.COLUMN_PAD_PT
+    assert X.fits_one_line([room / 2, room / 2])
+    assert not X.fits_one_line([room / 2, room / 2 + 1])
+
+
+def test_join_number_units_in_cells_not_in_literals():
+    table = nodes.table()
+    table += _entry("0.0035 °/h and 6.7 min, 137° right turn, 24 flights", ("literal", "3 m"))
+    X.join_number_units(table)
+    text = [str(t) for t in table.findall(nodes.Text)]
+    assert text[0] == "0.0035\u00a0°/h and 6.7\u00a0min, 137° right turn, 24\u00a0flights"
+    assert text[1] == "3 m"
+
+
+def test_table_height_grows_with_wrapped_lines():
+    w = [100.0, 100.0]
+    one_line = [[(10.0, 50.0), (10.0, 50.0)]] * 10
+    three_lines = [[(10.0, 250.0), (10.0, 50.0)]] * 10
+    assert X.table_height(three_lines, w) == pytest.approx(
+        X.table_height(one_line, w) + 10 * 2 * X.LINE_PT)
