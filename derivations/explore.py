@@ -170,6 +170,32 @@ def _si_defaults(p: Parameters) -> dict:
     return {f: getattr(p, f) for f in SPEC}
 
 
+def live_envelope(p: Parameters) -> dict:
+    """What the calculator needs to recompute the *published* bounds live.
+
+    The envelope search depends on the flights and the Earth, not on δr: a
+    published bound is (1 − m)·δr divided by the worst per-unit peak, and a
+    recommended one d·sᵢ times that (``spec.allocated``), both exactly
+    proportional to δr. So the page carries each row's bounds per metre of
+    δr (SI; None for a row the envelope does not limit), and multiplies
+    them by the δr typed in. The flight inputs (every calculator input but
+    δr) are carried too: when one differs from the parameter file's value
+    the flights are not the ones searched, and the page says that the
+    search must be re-run (``python -m derivations table``) instead of
+    showing a number. (The per-metre values carry 12 significant digits.)
+    """
+    def per_metre(value):
+        # 12 digits: the page's numbers do not hang on the last bits of a float
+        return float(f"{value / p.delta_r:.12g}") if math.isfinite(value) else None
+    return {
+        "horizon": p.horizon,
+        "margin": p.margin,
+        "rows": {k: {"published": per_metre(spec.bound(k, p)),
+                     "recommended": per_metre(spec.allocated(k, p))} for k in spec.ROW_KEYS},
+        "flight": {f: getattr(p, f) for f in CALCULATOR_INPUTS if f != "delta_r"},
+    }
+
+
 class Calculator:
     """The calculator block: HTML for the web book, a Markdown table elsewhere.
 
@@ -184,10 +210,12 @@ class Calculator:
 
     def html(self) -> str:
         defaults = json.dumps(_si_defaults(self.p), sort_keys=True)
+        envelope = json.dumps(live_envelope(self.p), sort_keys=True, allow_nan=False)
         fallback = self.frame.to_html(index=False, border=0)
         return (
             f'<link rel="stylesheet" href="{self.prefix}calculator.css">\n'
             f'<div class="spec-calculator" data-defaults="{html.escape(defaults)}" '
+            f'data-envelope="{html.escape(envelope)}" '
             f'data-horizon="{html.escape(self.p.horizon)}">\n'
             '<p class="calc-static-note">The specification at the parameter file\'s values '
             '(the live calculator needs JavaScript):</p>\n'

@@ -68,6 +68,8 @@ SIZES = ((1.0, None), (7 / 8, r"\scriptsize"))
 TALL_PT = 450.0
 LINE_PT = 9.5
 ROW_PAD_PT = 4.0
+# where a line may break between words (not at a no-break space)
+BLANK = re.compile(r"[ \t\n]")
 # a number and its unit ("0.0035 °/h", "6.7 min") stay on one line
 NUMBER_UNIT = re.compile(r"(?<=\d) (?=[^\s\d(–-][^\s]{0,8}(?:[\s,;:)]|$))")
 
@@ -90,12 +92,13 @@ def _ancestors(node: nodes.Node, stop: nodes.Node):
 def cell_widths(entry: nodes.Element, head: bool) -> tuple[float, float]:
     """(longest unbreakable word, whole text on one line) of a cell, in pt.
 
-    A word is what lies between blanks; it is not hyphenated in the estimate
+    A word is what lies between blanks (a no-break space joins); it is not
+    hyphenated in the estimate
     (numbers, units and literals never are), so the minimum errs wide.
     """
     word = line = current = 0.0
     for text, pt in _pieces(entry, head):
-        for i, part in enumerate(text.split(" ")):
+        for i, part in enumerate(BLANK.split(text)):
             if i:                       # a blank: the word before it ends
                 word, current = max(word, current), 0.0
                 line += pt

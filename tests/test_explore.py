@@ -100,3 +100,18 @@ def test_calculator_block_carries_the_parameter_file_and_loads_only_the_book():
         shown = f"{spec.sig3(number)} {unit}"
         assert shown in bundle["text/markdown"] and H.escape(shown) in page
     assert "{" not in bundle["text/plain"]
+
+
+def test_live_envelope_is_the_published_table_per_metre_of_delta_r():
+    p = params.load()
+    live = explore.live_envelope(p)
+    assert live["horizon"] == p.horizon and live["margin"] == p.margin
+    for key in spec.ROW_KEYS:
+        for col, fn in (("published", spec.bound), ("recommended", spec.allocated)):
+            # δr times the page's number is the book's bound at any δr (the search does not see δr)
+            for dr in (p.delta_r, 2.5 * p.delta_r):
+                ref = fn(key, p.with_overrides(delta_r=dr))
+                assert live["rows"][key][col] * dr == pytest.approx(ref, rel=1e-11)
+    # the flight inputs are the calculator's, δr apart, at the file's values
+    assert set(live["flight"]) == set(explore.CALCULATOR_INPUTS) - {"delta_r"}
+    assert all(live["flight"][f] == getattr(p, f) for f in live["flight"])

@@ -29,6 +29,9 @@ def test_cell_widths_longest_word_and_line():
     lit, _ = X.cell_widths(_entry(("literal", "abcdef")), head=False)
     head, _ = X.cell_widths(_entry("abcdef"), head=True)
     assert lit > word and head > word
+    # a soft line break separates words; a no-break space joins them
+    assert X.cell_widths(_entry("ab\nabcdef"), head=False)[0] == pytest.approx(6 * X.CHAR_PT["body"])
+    assert X.cell_widths(_entry("0.0035\u00a0°/h"), head=False)[0] == pytest.approx(10 * X.CHAR_PT["body"])
 
 
 def test_cell_widths_word_runs_across_text_nodes():

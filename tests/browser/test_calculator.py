@@ -7,8 +7,10 @@ typed in as a reader would and the raw values the page shows (data-value
 attributes, SI) are compared with the Python generated module
 (derivations.generated_bounds through derivations.spec); the inputs are
 converted to SI here with pint, independently of the page's generated
-factors. Then: bad input names the field and keeps the last good table; the
-downloaded CSV is the table shown; the plot has a curve per bound; every input
+factors. The published bounds over the envelope follow δr exactly (spec.bound,
+spec.allocated at the typed δr) and are withheld, with the reason, when a
+flight input differs from the parameter file's. Then: bad input names the
+field and keeps the last good table; the downloaded CSV is the table shown; the plot has a curve per bound; every input
 is labelled and reachable with the keyboard; the calculator fits 800 px.
 
 Skips, with the reason, when the book is not built or Playwright/Chromium is
@@ -48,7 +50,7 @@ def page(book_browser):
     pg.on("pageerror", lambda e: errors.append(f"uncaught: {e}"))
     start = len(book_browser.blocked)
     pg.goto(path.as_uri(), wait_until="load")
-    pg.wait_for_selector("div.spec-calculator[data-state='ok'] tbody tr")
+    pg.wait_for_selector("div.spec-calculator[data-state='ok'] table.calc-single tbody tr")
     yield pg
     pg.close()
     import browser_check
@@ -72,10 +74,12 @@ def _set(pg, field, text, unit=None):
     inp.fill(text)
 
 
-def _rows(pg) -> dict:
-    return pg.evaluate("""() => {
+def _rows(pg, table: str = "calc-single") -> dict:
+    """The rows of one of the calculator's tables: the one-manoeuvre table
+    (calc-single) or the published bounds over the envelope (calc-envelope)."""
+    return pg.evaluate("""(table) => {
       const out = {};
-      for (const tr of document.querySelectorAll('div.spec-calculator tbody tr')) {
+      for (const tr of document.querySelectorAll(`div.spec-calculator table.${table} tbody tr`)) {
         const row = {};
         for (const td of tr.querySelectorAll('td')) {
           row[td.dataset.col] = {text: td.textContent, value: td.dataset.value};
@@ -83,7 +87,7 @@ def _rows(pg) -> dict:
         out[tr.dataset.key] = row;
       }
       return out;
-    }""")
+    }""", table)
 
 
 def _random_set(rng):
@@ -219,3 +223,35 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
       return [root.scrollWidth - root.clientWidth, root.getBoundingClientRect().right - window.innerWidth];
     }""")
     assert over[0] <= 1 and over[1] <= 1, over
+
+
+def test_published_bounds_follow_delta_r_and_are_withheld_for_other_flights(page):
+    base = _base(page)
+    rng = np.random.default_rng(13)
+    for _ in range(4):
+        km = float(f"{rng.uniform(0.5, 40):.4g}")
+        _set(page, "delta_r", f"{km:g}", "km")
+        assert page.locator("table.calc-envelope").get_attribute("data-state") == "ok"
+        q = base.with_overrides(delta_r=km * 1000.0)
+        rows = _rows(page, "calc-envelope")
+        assert list(rows) == list(spec.ROW_KEYS)
+        for key in spec.ROW_KEYS:
+            for col, ref in (("published", spec.bound(key, q)), ("recommended", spec.allocated(key, q))):
+                got = float(rows[key][col]["value"])
+                assert abs(got - ref) <= 1e-9 * abs(ref), (km, key, col, got, ref)
+            number, unit = spec.in_unit(key, spec.bound(key, q))
+            assert rows[key]["unit"]["text"] == unit
+            assert float(rows[key]["published"]["text"]) == pytest.approx(number, rel=5e-3)
+        assert f"{km:g} km" in page.locator("table.calc-envelope caption").text_content()
+    # a flight input the envelope search did not fly: no number, the reason instead
+    _set(page, "outage", "25", "min")
+    table = page.locator("table.calc-envelope")
+    assert table.get_attribute("data-state") == "stale"
+    assert "GNSS outage" in table.locator("caption").text_content()
+    assert "python -m derivations table" in table.locator("caption").text_content()
+    assert all("value" not in cell or cell["value"] is None
+               for row in _rows(page, "calc-envelope").values()
+               for col, cell in row.items() if col in ("published", "recommended"))
+    # back to the file's outage (typed in seconds): the numbers return
+    _set(page, "outage", f"{base.outage:g}", "s")
+    assert table.get_attribute("data-state") == "ok"
