@@ -146,3 +146,32 @@ def test_display_has_no_nan_and_no_e_notation():
         assert "nan" not in text.lower() and not re.search(r"\de[+-]\d", text)
     assert PR.show("gyro.drift", None) == PR.NOT_PUBLISHED
     assert PR.show("accel.vrw", PR.convert("accel.vrw", "400 ug0/Hz**0.5", "x")) == "0.235 m/s/√h"
+
+
+def test_printed_is_the_datasheet_spelling_of_the_files_pint_text():
+    assert PR.printed("60 ug0/Hz**0.5") == "60 µg/√Hz"
+    assert PR.printed("0.065 ft/s/hour**0.5") == "0.065 ft/s/√hour"
+    assert PR.printed("0.75 mg0") == "0.75 mg"
+    assert PR.printed("1 mrad") == "1 mrad"          # nothing to change
+    assert "**" not in PR.printed("3 (m/s)**0.5") and "0" not in PR.printed("ug0").replace("µg", "")
+
+
+def test_figure_and_product_tables_carry_every_figure_once():
+    products = PR.load()
+    figures = PR.figures_table(products)
+    assert len(figures) == sum(len(p.figures) for p in products)
+    first = products[0]
+    key, fig = next(iter(first.figures.items()))
+    row = figures.iloc[0]
+    assert row.name == f"{first.manufacturer} {first.name}"
+    assert row["row"] == PR.label(key) and row["value"] == PR.show(key, fig.value)
+    # the statistic is said once: in the kind when the kind names it, else in brackets
+    stats = [f.statistic for p in products for f in p.figures.values()]
+    for cell, stat in zip(figures["kind (statistic)"], stats):
+        word = "statistic not stated" if stat == "not stated" else stat
+        assert cell.count(word) == 1, (cell, stat)
+    assert all(("**" not in t) and ("ug0" not in t) for t in figures["as printed"])
+    table = PR.products_table(products)
+    assert list(table.index) == [f"{p.manufacturer} {p.name}" for p in products]
+    assert [t == "the document" for t in table["found text"]] == [p.primary for p in products]
+    assert all(PR.NOT_STATED not in d for d in table["document"])
