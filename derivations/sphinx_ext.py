@@ -8,7 +8,9 @@ itself drops ``remove-input``), keeping the outputs: the PDF shows what the
 reader needs, the narrative, equations, tables and figures.
 
 For the same builder, :class:`SolutionsAtTheEnd` collects the exercise
-solutions into one chapter before the bibliography. For HTML,
+solutions into one chapter before the bibliography, and :class:`TablesFit`
+gives every table that wraps column widths from its longest words (so no
+table runs into the margin). For HTML,
 :func:`drop_duplicate_inline_scripts` keeps sphinx-thebe's inline script from
 being declared twice on every page.
 """
