@@ -14,6 +14,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
 TEX = ROOT / "_build" / "latex" / "book.tex"
+LOG = ROOT / "_build" / "latex" / "book.log"
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("0[0-6]_*.ipynb"))
 
 
@@ -112,3 +113,48 @@ def test_raw_tex_detector_finds_escaped_math_not_code():
 @pytest.mark.skipif(not TEX.is_file(), reason="no _build/latex/book.tex: run `make pdf` (make test does)")
 def test_no_raw_tex_printed_in_the_pdf():
     assert raw_tex_in_prose(_tex_text()) == []
+
+
+def _overfull_checker() -> str:
+    """The overfull-box check embedded in tools/build_pdf.sh (its Python part)."""
+    script = (ROOT / "tools" / "build_pdf.sh").read_text(encoding="utf-8")
+    m = re.search(r'"\$OVERFULL_ALLOWED" <<\'PY\' \|\| exit 1\n(.*?)\nPY\n', script, re.S)
+    assert m, "the overfull check is no longer where this test reads it"
+    return m.group(1)
+
+
+def _run_checker(tmp_path, tex, log, allowed=""):
+    import subprocess
+    import sys
+    (tmp_path / "book.tex").write_text(tex, encoding="utf-8")
+    (tmp_path / "book.log").write_text(log, encoding="utf-8")
+    return subprocess.run([sys.executable, "-", str(tmp_path / "book.tex"), str(tmp_path / "book.log"), "5",
+                           allowed], input=_overfull_checker(), text=True, capture_output=True)
+
+
+TWO_PAGES = "\n".join(["\\label{\\detokenize{notebooks/a::doc}}", "x", "y",
+                 "\\label{\\detokenize{notebooks/b::doc}}", "z", "w"])
+
+
+def test_overfull_check_names_the_page_of_a_wide_and_of_a_tall_box(tmp_path):
+    log = ("[1] [2]\nOverfull \\hbox (12.5pt too wide) in alignment at lines 5--6\n"
+           "Overfull \\hbox (3.0pt too wide) in paragraph at lines 2--2\n"
+           "[3]\nOverfull \\vbox (313.5pt too high) has occurred while \\output is active []\n"
+           "Overfull \\vbox (6.5pt too high) detected at line 2\n")
+    run = _run_checker(tmp_path, TWO_PAGES, log)
+    assert run.returncode == 1
+    assert "1 overfull box(es) > 5 pt in notebooks/b" in run.stdout       # the 12.5 pt table
+    assert "1 overfull box(es) > 5 pt in notebooks/a" in run.stdout       # the 6.5 pt box (3 pt is fine)
+    assert "printed page 4 (a box taller than the page)" in run.stdout
+    # a tolerated page is reported, not failed on; the others still fail
+    assert _run_checker(tmp_path, TWO_PAGES, log, "notebooks/a notebooks/b").returncode == 1
+    assert _run_checker(tmp_path, TWO_PAGES, "Overfull \\hbox (9pt too wide) in paragraph at lines 5--5\n",
+                        "notebooks/b").returncode == 0
+    assert _run_checker(tmp_path, TWO_PAGES, "Overfull \\hbox (4.9pt too wide) in paragraph at lines 5--5\n"
+                        ).returncode == 0
+
+
+@pytest.mark.skipif(not LOG.is_file(), reason="no _build/latex/book.log: run `make pdf` (make test does)")
+def test_the_built_pdf_has_no_overfull_box(tmp_path):
+    run = _run_checker(tmp_path, _tex_text(), LOG.read_text(encoding="utf-8", errors="replace"))
+    assert run.returncode == 0 and "no overfull box" in run.stdout, run.stdout + run.stderr
