@@ -77,26 +77,20 @@ NUMBER_UNIT = re.compile(r"(?<=\d) (?=[^\s\d(–-][^\s]{0,8}(?:[\s,;:)]|$))")
 
 
 def _pieces(entry: nodes.Element, head: bool):
-    """(text, pt per character) of each text run of a table cell."""
+    """(text, pt per character) of each text run of a table cell (the text
+    of an inline literal is its only child)."""
     for text in entry.findall(nodes.Text):
-        style = ("literal" if any(isinstance(a, nodes.literal) for a in _ancestors(text, entry))
+        style = ("literal" if isinstance(text.parent, nodes.literal)
                  else "head" if head else "body")
         yield str(text), CHAR_PT[style]
-
-
-def _ancestors(node: nodes.Node, stop: nodes.Node):
-    node = node.parent
-    while node is not None and node is not stop:
-        yield node
-        node = node.parent
 
 
 def cell_widths(entry: nodes.Element, head: bool) -> tuple[float, float]:
     """(longest unbreakable word, whole text on one line) of a cell, in pt.
 
     A word is what lies between blanks (a no-break space joins); it is not
-    hyphenated in the estimate
-    (numbers, units and literals never are), so the minimum errs wide.
+    hyphenated in the estimate (numbers, units and literals never are), so
+    the minimum errs wide.
     """
     word = line = current = 0.0
     for text, pt in _pieces(entry, head):
