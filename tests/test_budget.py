@@ -44,6 +44,38 @@ def test_support_is_the_worst_sign_pattern_exactly(seed):
     assert np.hypot(v[:, 0], v[:, 1]) == pytest.approx(value, rel=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_the_sorted_support_of_many_scalings_is_support_of_the_scaled_vectors(seed):
+    """SortedSupport sorts the normals once; for every scaling x ≥ 0 (zeros and
+    a negative one included: |x| is what counts) it gives support(C·x) exactly."""
+    rng = np.random.default_rng(10 + seed)
+    C = rng.normal(size=(7, 300, 2)) * rng.uniform(0.1, 3.0, size=(7, 1, 1))
+    C[2, 5] = 0.0
+    sup = BU.SortedSupport(C)
+    for x in (rng.uniform(0.0, 2.0, 7), np.array([0, 1, 0, 0.5, 2, 0, 1.0]), np.ones(7)):
+        value, u = sup.value(x)
+        ref, uref, _ = BU.support(C * x[:, None, None])
+        assert value == pytest.approx(ref, rel=1e-13, abs=1e-300) and value.max() > 0
+        assert value == pytest.approx(_brute(C * x[:, None, None]), rel=1e-12)
+        got = np.abs(np.einsum("atc,tc->at", C * x[:, None, None], u)).sum(0)
+        assert got == pytest.approx(value, rel=1e-12)
+    x = rng.uniform(0.0, 2.0, 7)
+    assert sup.value(-x)[0] == pytest.approx(sup.value(x)[0], rel=1e-15)
+
+
+def test_the_batch_load_is_the_support_of_each_flight(small_terms):
+    """The batch's load (the sorted support of every column, once) is the support
+    of each flight's own scaled terms, on the book's flights, to the last bit,
+    with every row scaled and with a row at zero."""
+    batch = BU.Batch(small_terms)
+    for x in (np.array([0.3, 0.7, 0.2, 1.1, 0.5, 0.9]), np.array([0.3, 0.7, 0.0, 1.1, 0.5, 0.9])):
+        g, u = batch.load(x, 0.25)
+        for tm, s in list(zip(small_terms, batch.starts))[::7]:
+            ref, uref, _ = tm.load(x, 0.25)
+            assert np.array_equal(g[s:s + len(tm.time)], ref)
+            assert np.array_equal(u[s:s + len(tm.time)], uref)
+
+
 @pytest.fixture(scope="module")
 def small():
     return BU.allocate(SMALL)

@@ -178,3 +178,22 @@ def test_calibrated_bound_reverifies(straight_traj):
     assert res["ratio_calibrated_combined"] == pytest.approx(1.0, abs=0.05)
     # row 1 has a closed form with the paper's constants: agrees within 5 %
     assert res["ratio"] == pytest.approx(1.0, abs=0.05)
+
+
+def test_the_cached_compilation_of_pyins_strapdown_loop_gives_its_results_bit_for_bit(monkeypatch):
+    """derivations.simulation.pyins_jit puts a cache=True compilation of pyins'
+    own integrate function in pyins' place: the same errors to the last bit as
+    pyins' own (uncached) dispatcher, on a turn with a gyro and an accelerometer error."""
+    import pyins._numba_integrate as ni
+    import pyins.strapdown as pstrap
+
+    from derivations.simulation import pyins_jit
+    assert pstrap.integrate is ni.integrate is pyins_jit.use_cached_integrate()
+    assert pstrap.integrate is not pyins_jit.pyins_integrate
+    traj = tr.heading_turn_flight(np.pi / 2, BANK, V, ALT, LAT, np.deg2rad(10.0),
+                                  dt=0.5, t_before=30.0, t_after=300.0)
+    errors = [("gyro", "scale", 2, 1e-4), ("accel", "bias", 0, 1e-3)]
+    cached = sd.simulate_errors(traj, errors, relative=False)
+    monkeypatch.setattr(pstrap, "integrate", pyins_jit.pyins_integrate)
+    own = sd.simulate_errors(traj, errors, relative=False)
+    assert np.array_equal(cached.values, own.values) and np.abs(own.values).max() > 1.0

@@ -55,6 +55,7 @@ from pyins.strapdown import Integrator, compute_increments_from_imu
 from pyins.util import ACCEL_COLS, GYRO_COLS, LLA_COLS, RPH_COLS
 from scipy.spatial.transform import Rotation
 
+from . import pyins_jit  # noqa: F401  (pyins' strapdown loop compiled once per machine)
 from . import trajectories as tr
 
 __all__ = [

@@ -141,6 +141,53 @@ def support(C: np.ndarray):
     return value, u, signs
 
 
+class SortedSupport:
+    """:func:`support` of ``C`` scaled per axis, for many scalings of the same ``C``.
+
+    A positive scale xₐ of each vector does not move its normal, so the order in
+    which the directions cross the normals, the first arc's signs and the sorted
+    vectors are the same for every scaling: they are computed once here, and each
+    :meth:`value` call does only the scaled sums (a multiply, one einsum, one
+    cumulative sum). :meth:`value` equals ``support(C * x[:, None, None])``
+    (value and direction u) for every x ≥ 0, and to the last bit when every
+    xₐ > 0 (tested on the book's flights): an axis scaled to zero moves the
+    first arc of :func:`support`, which then sums the same vectors in another
+    order (a difference of an ulp), so :class:`Batch` hands such a scaling to
+    :func:`support` itself.
+    """
+
+    def __init__(self, C: np.ndarray):
+        C = np.asarray(C, dtype=float)
+        breaks = np.mod(np.arctan2(C[..., 1], C[..., 0]) + 0.5 * math.pi, math.pi)
+        order = np.argsort(breaks, axis=0)
+        b = np.take_along_axis(breaks, order, axis=0)
+        mid = 0.5 * (b[-1] - math.pi + b[0])
+        u0 = np.stack([np.cos(mid), np.sin(mid)], axis=-1)
+        s0 = np.sign(np.einsum("atc,tc->at", C, u0))
+        s0[s0 == 0] = 1.0
+        self.C = C
+        self.order = order.astype(np.int16)                                   # (n, T)
+        self.s0 = s0.astype(np.int8)                                          # (n, T)
+        # the crossing flips each axis: −2·sₐ·Cₐ, in crossing order, per unit scale
+        self.steps = -2.0 * np.take_along_axis(s0, order, axis=0)[..., None] * \
+            np.take_along_axis(C, order[..., None], axis=0)                   # (n, T, 2)
+
+    def value(self, x: np.ndarray):
+        """``support(C · x)``'s value (T,) and direction u (T, 2), for x (n,) ≥ 0 per axis."""
+        n, T, _ = self.C.shape
+        V = np.einsum("at,atc->tc", self.s0, self.C * x[:, None, None])[None] + np.concatenate(
+            [np.zeros((1, T, 2)), np.cumsum(self.steps * x[self.order][..., None], axis=0)[:-1]],
+            axis=0)                                                             # (n, T, 2)
+        norm = np.hypot(V[..., 0], V[..., 1])
+        k = np.argmax(norm, axis=0)
+        idx = np.arange(T)
+        value = norm[k, idx]
+        v = V[k, idx]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            u = np.where(value[:, None] > 0, v / value[:, None], np.array([1.0, 0.0]))
+        return value, u
+
+
 # --------------------------------------------------------------------------
 # the terms of the constraint along one flight
 # --------------------------------------------------------------------------
@@ -174,6 +221,18 @@ class Terms:
         value, u, signs = support(self.E * x[self.rows][:, None, None])
         return value + z * self.r, u, signs
 
+    def peak(self, x: np.ndarray, z: float):
+        """(g, u) of :meth:`load` without the signs: the cutting planes ask this of
+        the same flight every round, so its normals are sorted once
+        (:class:`SortedSupport`; a row at zero goes to :func:`support`)."""
+        scale = np.abs(np.asarray(x, dtype=float))[self.rows]
+        if not np.all(scale > 0):
+            return self.load(x, z)[:2]
+        if getattr(self, "_sorted", None) is None:
+            self._sorted = SortedSupport(self.E)
+        value, u = self._sorted.value(scale)
+        return value + z * self.r, u
+
 
 class Batch:
     """The terms of many flights side by side (time columns concatenated), so the
@@ -190,16 +249,24 @@ class Batch:
         sizes = [len(tm.time) for tm in self.items]
         self.starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
         self.sizes = np.array(sizes)
+        N = self.E.shape[1]
+        # the sign structure of every column, once (the cutting planes call load many times)
+        self.chunks = [(a, min(N, a + self.CHUNK), SortedSupport(self.E[:, a:min(N, a + self.CHUNK)]))
+                       for a in range(0, N, self.CHUNK)]
 
     def load(self, x: np.ndarray, z: float):
         """Σᵢ xᵢ wᵢ(t, u*) + z·r(t) at every column, with the worst u*: (g, u)."""
-        scale = x[self.rows][:, None, None]
+        # |xₐ Cₐ·u| = |xₐ|·|Cₐ·u|: the support of C scaled by x is that of C scaled by |x|
+        scale = np.abs(np.asarray(x, dtype=float))[self.rows]
         N = self.E.shape[1]
         g = np.empty(N)
         u = np.empty((N, 2))
-        for a in range(0, N, self.CHUNK):
-            b = min(N, a + self.CHUNK)
-            g[a:b], u[a:b], _ = support(self.E[:, a:b] * scale)
+        if np.all(scale > 0):
+            for a, b, sup in self.chunks:
+                g[a:b], u[a:b] = sup.value(scale)
+        else:       # a row at zero (the first cuts): its normals are not C's
+            for a, b, _ in self.chunks:
+                g[a:b], u[a:b], _ = support(self.E[:, a:b] * scale[:, None, None])
         return g + z * self.r, u
 
     def worst(self, x: np.ndarray, z: float, k: int = 1):
@@ -419,7 +486,7 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
         cuts_r.append(r)
 
     def worst(x, z, tm):
-        g, u, s = tm.load(x, z)
+        g, u = tm.peak(x, z)
         order = np.argsort(g)[::-1][:CUTS_PER_FLIGHT]
         return float(g[order[0]]), order, u
 

@@ -212,8 +212,10 @@ def _filter(sc: _Scenario, imu: AD.IMUModel, p: Parameters, d: dict) -> dict:
     every sample (lla, NED velocity, body-to-NED matrix) and the bias estimates
     (pyins body axes); GNSS is used up to the loss, then the INS runs free."""
     from pyins import kalman, transform
-    from pyins._numba_integrate import integrate
     from pyins.error_model import InsErrorModel
+
+    from ..simulation.pyins_jit import use_cached_integrate
+    integrate = use_cached_integrate()         # pyins' strapdown loop, compiled once per machine
     from pyins.util import LLA_COLS, RPH_COLS, VEL_COLS
     a = p.aided
     em = InsErrorModel(with_altitude=False)
@@ -420,6 +422,8 @@ def pyins_feedback_agreement(imu: AD.IMUModel, p: Parameters, seconds: float = 1
     """
     from pyins import filters, measurements, transform
     from pyins.util import LLA_COLS, RPH_COLS, VEL_COLS
+
+    from ..simulation import pyins_jit  # noqa: F401  (pyins' strapdown loop compiled once per machine)
     a = require_aided(p)
     q = dataclasses.replace(p, source="", aided=a)
     interval = 1.0 / a.update_rate
