@@ -16,9 +16,16 @@ JB_FLAGS := -W -n --keep-going
 
 env: $(STAMP)
 
+# The exact pins go in with uv (Astral's installer, itself pinned here: it
+# fetches and unpacks the wheels in parallel and compiles no bytecode up front,
+# about 10 s against pip's 80 s on a fresh machine); pip installs uv, and is
+# the fallback if uv cannot run. Either way the venv holds requirements.txt.
+UV_PIN := uv==0.13.15
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check $(UV_PIN) && \
+	  $(BIN)/uv pip install --quiet --native-tls --python $(BIN)/python -r requirements.txt || \
+	  $(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	rm -f $(VENV)/.installed-* && touch $@
 
 ## trace-tests: run the tests the verification objects link to
@@ -63,7 +70,9 @@ instructor: book sysdeps
 ## (not to be confused with `make edition`, the release of the specification)
 course-editions: student instructor
 
-## test: build the HTML, the PDF and the student edition's HTML (make student-html;
+## test: install the Debian packages in the background from the start (the build's own
+## calls of tools/install_system_deps.sh wait for it: the script takes a lock), and the
+## venv; build the HTML, the PDF and the student edition's HTML (make student-html;
 ## the edition PDFs: make course-editions), then unit tests, nbval (strict), built-HTML
 ## checks and the headless-browser test of every page, on both cores. The book's
 ## build runs one notebook at a time (one core), so the tests that need no built
@@ -76,10 +85,13 @@ course-editions: student instructor
 TEST_WORKERS ?= 2
 PYTEST := $(BIN)/python -m pytest -p no:cacheprovider
 JUNIT_DIR := _build/junit
-test: $(STAMP)
+test:
 	@mkdir -p $(JUNIT_DIR); \
+	bash tools/install_system_deps.sh > $(JUNIT_DIR)/sysdeps.log 2>&1 & sysdeps=$$!; \
+	$(MAKE) --no-print-directory env || exit 1; \
 	$(MAKE) --no-print-directory test-early > $(JUNIT_DIR)/early.log 2>&1 & early=$$!; \
 	$(MAKE) --no-print-directory book pdf student-html; built=$$?; \
+	wait $$sysdeps || { cat $(JUNIT_DIR)/sysdeps.log; built=1; }; \
 	if [ $$built -eq 0 ]; then $(MAKE) --no-print-directory test-late; late=$$?; else late=1; fi; \
 	wait $$early; tested=$$?; \
 	echo "== the tests that need no built book (run beside the build): $(JUNIT_DIR)/early.log =="; \

@@ -271,17 +271,24 @@ def test_default_file_is_the_current_directorys_and_every_format_names_it(
     assert rc == 0 and f"Parameters: {params.DEFAULT_FILE}" in out
 
 
+#: the one non-default parameter set of the two cold calls below (the header's
+#: bank in radians, the top of the outage range), computed once: the derivation
+#: cache keeps it for the second
+BANK_RAD_LONG_OUTAGE = ("--bank", "0.5 rad", "--outage", "45 min")
+
+
+@pytest.mark.slow          # a cold strapdown verification of another parameter set
 def test_markdown_header_prints_the_bank_in_degrees(capsys):
-    rc, out, _ = _main(capsys, "--bank", "0.5 rad", "--outage", "15 min")
+    rc, out, _ = _main(capsys, *BANK_RAD_LONG_OUTAGE)
     header = out.splitlines()[0]
     assert rc == 0
     assert f"bank up to {math.degrees(0.5):.4g}°" in header and "rad" not in header
-    assert "outage 15 min" in header
+    assert "outage 45 min" in header
 
 
 @pytest.mark.slow          # a cold strapdown verification of another parameter set
 def test_json_names_the_file_and_every_number_is_finite():
-    r = _cli("table", "--format", "json", "--outage", "45 min")     # the top of the outage range
+    r = _cli("table", "--format", "json", *BANK_RAD_LONG_OUTAGE)     # the top of the outage range
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert data["parameters"]["source"] == str(ROOT / "parameters.yml")

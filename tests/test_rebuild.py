@@ -48,7 +48,9 @@ def rebuilt(tmp_path_factory):
     manifest = json.loads(MANIFEST.read_text(encoding="utf-8"))
     data = yaml.safe_load((ROOT / "parameters.yml").read_text(encoding="utf-8"))
     old = params.load()
-    new_min = old.outage / 60 + 3
+    # a shorter outage than the file's: every flight, Monte Carlo run and strapdown run of
+    # the notebooks that re-execute is shorter, so the rebuild costs less
+    new_min = old.outage / 60 - 3
     data["requirement"]["outage"] = f"{new_min:g} min"
     pfile = out / "parameters.yml"
     pfile.write_text(yaml.safe_dump(data, allow_unicode=True), encoding="utf-8")

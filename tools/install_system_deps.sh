@@ -13,9 +13,16 @@
 #     runs this script with --book-only.
 #
 # Idempotent: installs only the packages that are missing, and does nothing
-# (no apt-get update either) when everything is already there.
+# (no apt-get update either) when everything is already there. Safe to run
+# twice at once (a lock: the second waits for the first).
 # Usage: tools/install_system_deps.sh [--pdf-only|--browser-only|--book-only]
 set -euo pipefail
+
+# One install at a time: `make test` starts the whole install in the background
+# from its first second, and the build's own calls (--book-only before the HTML,
+# the PDF's) wait here until it is done, then find everything installed.
+exec 9>"${TMPDIR:-/tmp}/install_system_deps.lock"
+flock 9
 
 pdf_pkgs=(
   texlive-xetex
