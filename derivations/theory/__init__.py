@@ -16,6 +16,8 @@ mechanisation  the strapdown update: the coning, rotation-compensation and scull
                coefficients derived for linear rate and specific force
 psi_model      the 3-D error model (ψ-angle form) derived from the strapdown equations,
                its level-flight channels reduced to (3)-(4), the Earth rate's split
+kalman         the Kalman filter as a lesson: the one-channel loop with a bias state,
+               its Φ and Q, observability (tilt and bias; heading), the Joseph form
 paper          the paper's printed forms, typed once, for comparison only
 
 May import: :mod:`derivations.common`, SymPy (and NumPy/SciPy for checks); nothing
