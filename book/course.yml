@@ -14,7 +14,7 @@ module:
     navigation engineering who know linear ODEs, vectors and rotation
     matrices, and a little probability; no inertial navigation is assumed.
   format: >-
-    Four weeks, three sessions a week of ninety minutes each: a lecture part
+    Four weeks, three sessions a week (four in the last) of ninety minutes each: a lecture part
     with the chapter's derivation done live in the notebook, and a problem
     part in which students work the chapter's problem set in their own
     notebook. Each week ends with a problem set handed in (the lecturer picks,
@@ -64,12 +64,15 @@ weeks:
   - title: "Week 4 — a requirement a real unit can meet"
     goal: >-
       Sharing the allowed error between all errors at once, random errors
-      and their probability reading, and judging real products.
+      and their probability reading, what the Kalman filter of the aided
+      phase leaves at the loss, and judging real products.
     sessions:
       - title: "The error budget"
         chapters: [notebooks/09_budget]
       - title: "Random errors: ARW, VRW and bias instability"
         chapters: [notebooks/09a_random_errors]
+      - title: "The aided phase and its Kalman filter"
+        chapters: [notebooks/09b_aided_phase, notebooks/09c_kalman_lesson]
       - title: "Real sensors, your own IMU, and the explorer"
         chapters: [notebooks/10_products, notebooks/my_imu, notebooks/11_explore]
 
@@ -326,6 +329,48 @@ chapters:
         - "A datasheet's bias instability is the constant drift of Table 1: it is the floor of an Allan curve, a wandering bias."
       demonstrate:
         - "A Monte Carlo run with few samples, and the chi-square interval around the sampled σ."
+
+  notebooks/09b_aided_phase:
+    objectives:
+      - explain why an outage starts from what the Kalman filter of the aided phase leaves, not from a perfect state
+      - read a covariance analysis and an error budget of the filter, source by source
+      - tell what a flight reveals to the filter (turns reveal heading and accelerometer biases) and what it hides
+      - turn datasheet figures into the filter's process model (turn-on bias, Gauss-Markov, white noise)
+    prerequisites:
+      chapters: [notebooks/09a_random_errors, notebooks/06a_mechanisation]
+      skills: [covariance of a linear system, the matrix exponential]
+    results:
+      - {text: "how a heading error enters the velocity: through the horizontal specific force", result: heading_forcing}
+    instructor:
+      timing: "Lecture 45 min (the filter's model, the residuals, the budget), then the lesson on the filter itself (chapter 09c) in the same session."
+      misconceptions:
+        - "The filter estimates everything it carries as a state: a state is estimated only when the flight makes it observable (heading needs turns)."
+        - "A datasheet's bias instability is the filter's Gauss-Markov sigma: it is the Allan minimum, which the conversion scales up."
+      demonstrate:
+        - "The heading sigma of figure fig-ad-sigma with turns and in straight flight, side by side."
+        - "One source of the budget table switched off in a copy of products.yml."
+
+  notebooks/09c_kalman_lesson:
+    objectives:
+      - derive the discrete model of an error-state filter, the transition as a matrix exponential and the process noise as an integral, from the continuous one
+      - write the prediction and the update with the gain, and say why the covariance is updated in Joseph form
+      - test observability with the observability matrix, and name what the fixes cannot see (a tilt and its balancing bias; heading without a change of specific force)
+      - check a small filter against the book's covariance analysis and against its own Monte Carlo runs
+    prerequisites:
+      chapters: [notebooks/09b_aided_phase, notebooks/03_solution]
+      skills: [matrix exponential, Gaussian random vectors, linear least squares]
+    results:
+      - {text: "the transition of the one-channel loop with a bias state", result: kf_transition}
+      - {text: "the process noise of one step, to first order", result: kf_process_noise}
+    instructor:
+      timing: "Lecture 30 min (Phi and Q derived live, then the update), problems 15 min; the simulation problem is homework."
+      misconceptions:
+        - "The process noise of a step is G Q_c G^T h: that is its first-order term; the exact integral also feeds position variance through the Schuler loop."
+        - "More frequent or better fixes estimate every state: an unobservable direction stays at its prior however good the fixes are."
+        - "The Joseph form is a different filter: for the optimal gain it is the same covariance, written so that rounding keeps it symmetric and positive."
+      demonstrate:
+        - "The lesson's filter with the bias's initial sigma changed: the bias's sigma does not move in straight flight."
+        - "The step-by-step filter against aided.analyse on the chapter's flight, live."
 
   notebooks/10_products:
     objectives:

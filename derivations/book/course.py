@@ -41,7 +41,7 @@ THEORY_CHAPTERS = ("notebooks/00_schuler_primer", "notebooks/01_error_models",
                    "notebooks/02_channel_model", "notebooks/03_solution",
                    "notebooks/04_levelling", "notebooks/05_heading_turn",
                    "notebooks/06_maximum", "notebooks/06a_mechanisation",
-                   "notebooks/09a_random_errors")
+                   "notebooks/09a_random_errors", "notebooks/09c_kalman_lesson")
 
 
 class CourseError(ValueError):
@@ -197,6 +197,31 @@ def _rayleigh_k():
     return _pairs((r"k(p)", k))
 
 
+def _heading_forcing():
+    from ..theory import error_state as ES
+    north, east = ES.heading_forcing()
+    return _pairs((r"\partial\dot{\delta v}_{N} / \partial\psi_U", north),
+                  (r"\partial\dot{\delta v}_{E} / \partial\psi_U", east))
+
+
+def _kf_transition():
+    from ..theory import kalman as TK
+    Phi, _ = TK.discrete_model()
+    nu = {sp.sqrt(S.g) * TK.h / sp.sqrt(S.R): S.nu * TK.h, sp.sqrt(S.g) / sp.sqrt(S.R): S.nu}
+    return _matrix_rows(_pairs((r"\Phi(h) = e^{F h}",
+                                Phi.applyfunc(lambda e: sp.simplify(e.subs(S.R, S.g / S.nu ** 2))))))
+
+
+def _matrix_rows(pairs):
+    # matrix rows as \cr, not \\: Sphinx wraps math holding \\ in a split environment
+    return [(l, r.replace("\\\\", r"\cr ")) for l, r in pairs]
+
+
+def _kf_process_noise():
+    from ..theory import kalman as TK
+    return _matrix_rows(_pairs((r"Q(h) \approx G Q_c G^{T} h", TK.first_order_Q())))
+
+
 #: key result name -> function returning [(lhs LaTeX, rhs LaTeX), ...]
 RESULTS = {
     "schuler_period": _schuler_period, "bias_response": _bias_response,
@@ -208,7 +233,8 @@ RESULTS = {
     "tilt_step_peak": _tilt_step_peak, "coning": _coning, "sculling": _sculling,
     "psi_rate": _psi_rate, "north_tilt": _north_tilt, "foucault": _foucault,
     "drift_bound": _drift_bound, "impulse_responses": _impulse_responses,
-    "rayleigh_k": _rayleigh_k,
+    "rayleigh_k": _rayleigh_k, "heading_forcing": _heading_forcing,
+    "kf_transition": _kf_transition, "kf_process_noise": _kf_process_noise,
 }
 
 

@@ -173,3 +173,11 @@ def symbolic_row_table():
         sensor, error = spec.LABEL[key]
         lines.append(f"| {sensor} {error} | ${latex(textbook(r.bound['worst']))}$ | {verdict} |")
     return Markdown("\n".join(lines))
+
+
+def matrix_equations(pairs, tag=None) -> Math:
+    """Like :func:`aligned`, for sides that are matrices: their rows are separated by
+    ``\\cr`` as well (Sphinx wraps math holding ``\\\\`` in a split environment)."""
+    body = r" \cr ".join(f"{latex(l)} &= {latex(r)}" for l, r in pairs).replace("\\\\", r"\cr ")
+    suffix = rf" \tag{{{tag}}}" if tag is not None else ""
+    return Math(rf"\begin{{aligned}}{body}\end{{aligned}}{suffix}")

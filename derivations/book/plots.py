@@ -203,3 +203,35 @@ def allan_fit(fit, true=None, unit=1.0, label="rad/s"):
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def kalman_lesson(run, labels=None):
+    """The lesson's one-channel filter: its σ of each state (lines) and the sampled σ of
+    its actual errors over the Monte Carlo runs (points), one panel per state.
+
+    ``run``: :class:`derivations.specification.kalman.OneChannel`.
+    """
+    labels = labels or (("position δp", 1.0, "m"), ("velocity δv", 1.0, "m/s"),
+                        ("tilt α", 180 / np.pi * 3600, "arcsec"), ("accelerometer bias b", 1 / 9.80665e-6, "µg"))
+    fig, axes = plt.subplots(2, 2, figsize=(7.6, 5.4), sharex=True)
+    tm = run.time / 60
+    sampled = run.sampled_sigma()
+    every = max(1, len(tm) // 40)
+    for k, (ax, (name, scale, unit)) in enumerate(zip(axes.flat, labels)):
+        ax.plot(tm, run.sigma[:, k] * scale, color="tab:blue", label="filter's σ")
+        if run.errors.shape[0]:
+            ax.plot(tm[::every], sampled[::every, k] * scale, "o", ms=3, color="tab:orange",
+                    label=f"sampled σ of {run.errors.shape[0]} runs")
+        shown = np.concatenate([run.sigma[:, k], sampled[:, k] if run.errors.shape[0] else []]) * scale
+        if shown.max() > 3 * shown.min():              # a state the fixes reduce: log scale
+            ax.set_yscale("log")
+            _plain_log(ax)
+        else:                                          # one they hardly reduce: linear, from zero
+            ax.set_ylim(0, 1.15 * shown.max())
+        ax.set_ylabel(f"{name} σ [{unit}]")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("time since aiding began [min]")
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1002,3 +1002,148 @@ def _explore_scan():
     from ..specification import params
     lo, hi = (x / 60 for x in params.bounds_si("outage"))     # the parameter file's range [min]
     return Number(brentq(f, lo, hi, xtol=1e-6), "min", 0.01, "the resolution of your scan")
+
+
+# --- 09b the aided phase ------------------------------------------------------------------
+
+@_problem("pr-aided-straight", "09b_aided_phase", 1, "conceptual", "a heading the fixes cannot see")
+def _aided_straight():
+    return Choice({
+        "a": "The gyros drift between fixes in every flight; the turns' drops in the figure show that "
+             "something else lets the filter measure the heading.",
+        "b": "Yes: a heading error turns the computed specific force by −ψ × f, which has a horizontal "
+             "part only when f has one; in straight flight f is vertical, so the velocity fixes see "
+             "nothing of ψ_U.",
+        "c": "The fixes are as good in straight flight as in a turn: what changes is what the heading "
+             "error does to the velocity.",
+        "d": "The filter does carry the heading as a state (ψ_U); it is the model's coupling, not the "
+             "state list, that decides what a fix can see.",
+    }, "b")
+
+
+@_problem("pr-aided-gm-sigma", "09b_aided_phase", 1, "numeric", "a datasheet's bias instability in the filter",
+          {"B_deg_h": 0.5})
+def _aided_gm_sigma():
+    from ..specification import filter_figures as FF
+    GM = FF.gauss_markov_factors()
+    return Number(GM["sigma_per_B"] * DATA["pr-aided-gm-sigma"]["B_deg_h"], "deg/h", 0.005, "rounding")
+
+
+@_problem("pr-aided-forcing", "09b_aided_phase", 2, "derivation", "how a heading error pushes north")
+def _aided_forcing():
+    from ..theory import error_state as ES
+    north, _ = ES.heading_forcing()
+    f = {f"f_{i}": S.f_lvl[i] for i in S.LEVEL_AXES}
+    return Formula(north, symbols=f, units={k: "m/s^2" for k in f})
+
+
+@_problem("pr-aided-vel-fixes", "09b_aided_phase", 2, "simulation", "coarser velocity fixes",
+          {"velocity_m_s": 0.3})
+def _aided_vel_fixes():
+    from ..specification import aided as AD, filter_figures as FF
+    p = _params()
+    imu, _ = FF.for_product("HG1700", p)
+    a = p.aided.with_overrides(velocity_accuracy=DATA["pr-aided-vel-fixes"]["velocity_m_s"])
+    an = AD.analyse(imu, p, a)
+    return Number(an.residuals()["heading"] * 180 / math.pi, "deg", 0.02,
+                  "the step of your propagation")
+
+
+@_problem("pr-aided-allan-long", "09b_aided_phase", 3, "derivation",
+          "a Gauss–Markov bias averaged for long")
+def _aided_allan_long():
+    from ..theory import allan as AL
+    av = AL.gauss_markov_allan_variance()
+    x = AL.x
+    c = sp.limit(av * x, x, sp.oo)
+    assert c.is_positive and c.is_finite
+    return Formula(sp.simplify(c / x), symbols={"x": x}, units={"x": "1"})
+
+
+# --- 09c the Kalman filter as a lesson ------------------------------------------------------
+
+def _lesson_symbols():
+    from ..theory import kalman as TK
+    return {"h": TK.h, "N_a": TK.N_a, "N_omega": TK.N_w, "N_ω": TK.N_w}
+
+
+_LESSON_UNITS = {"h": "s", "N_a": "m/s^(3/2)", "N_omega": "1/s^(1/2)"}
+
+
+@_problem("pr-kf-tilt-step", "09c_kalman_lesson", 1, "derivation", "a tilt carried one short step")
+def _kf_tilt_step():
+    from ..theory import kalman as TK
+    Phi, _ = TK.discrete_model()
+    lead = sp.series(Phi[0, 2], TK.h, 0, 3).removeO()        # δp per unit α, leading order in h
+    return Formula(sp.simplify(lead), symbols=_lesson_symbols(), units=_LESSON_UNITS)
+
+
+@_problem("pr-kf-bias-straight", "09c_kalman_lesson", 1, "conceptual", "a bias the fixes never learn")
+def _kf_bias_straight():
+    return Choice({
+        "a": "More fixes do not help: the observability matrix has the same rank however often the "
+             "fixes come.",
+        "b": "The bias is a state of the filter and enters the velocity rate; what matters is whether "
+             "another state can mimic it.",
+        "c": "Yes: a tilt α leaks −g·α into the velocity rate, exactly what a bias b = g·α adds, so "
+             "position and velocity fixes see only b − g·α; the direction (α, b) = (1, g) is "
+             "unobservable, and only a change of attitude (a turn) separates them.",
+        "d": "The fixes are white and unbiased; the filter's trouble is not their noise but what the "
+             "model lets them see.",
+    }, "c")
+
+
+@_problem("pr-kf-first-fix", "09c_kalman_lesson", 2, "numeric", "the position after the first fix",
+          {"prior_m": 10.0, "prior_v_m_s": 0.5, "fix_m": 5.0, "fix_v_m_s": 0.05, "h_s": 1.0})
+def _kf_first_fix():
+    import numpy as np
+    from ..specification import kalman as KF
+    from ..theory import kalman as TK
+    d = DATA["pr-kf-first-fix"]
+    p = _params()
+    Phi_f, _ = TK.numeric_discrete()
+    Phi = np.array(Phi_f(d["h_s"], p.gravity, p.radius), dtype=float)
+    P0 = np.diag([d["prior_m"] ** 2, d["prior_v_m_s"] ** 2, 0.0, 0.0])
+    x, P = KF.predict(np.zeros(4), P0, Phi, np.zeros((4, 4)))
+    H = np.array(TK.measurement(), dtype=float)
+    _, P, _ = KF.update(x, P, np.zeros(2), H, np.diag([d["fix_m"] ** 2, d["fix_v_m_s"] ** 2]))
+    return Number(float(np.sqrt(P[0, 0])), "m", 0.005, "rounding")
+
+
+@_problem("pr-kf-mc", "09c_kalman_lesson", 2, "simulation", "the lesson's filter, run by you",
+          {"runs": 200, "minutes": 10.0, "fix_m": 3.0, "fix_v_m_s": 0.05, "p0_m": 5.0,
+           "v0_m_s": 0.1, "tilt0_deg": 0.02, "bias0_ug": 50.0, "N_a": 2e-4, "N_w": 3e-6})
+def _kf_mc():
+    from ..specification import kalman as KF
+    d = DATA["pr-kf-mc"]
+    run = KF.one_channel(_params(), d["minutes"] * 60, 1.0, d["fix_m"], d["fix_v_m_s"],
+                         (d["p0_m"], d["v0_m_s"], math.radians(d["tilt0_deg"]), d["bias0_ug"] * MICRO_G),
+                         N_a=d["N_a"], N_w=d["N_w"])
+    # a sample σ of 200 zero-mean errors lies within ±15 % of σ with a probability above 99 %
+    return Number(float(run.sigma[-1, 1]), "m/s", 0.15, "the sampling error of your runs")
+
+
+@_problem("pr-kf-q-gyro", "09c_kalman_lesson", 3, "derivation", "the gyro noise in one step's position")
+def _kf_q_gyro():
+    from ..theory import kalman as TK
+    _, Q = TK.discrete_model()
+    series = sp.expand(sp.series(Q[0, 0], TK.h, 0, 6).removeO())
+    gyro = series.coeff(TK.N_w, 2) * TK.N_w ** 2                # the part N_ω adds, leading order
+    assert gyro != 0 and sp.degree(gyro, TK.h) == 5
+    return Formula(sp.simplify(gyro), symbols=_lesson_symbols(), units=_LESSON_UNITS)
+
+
+@_problem("pr-kf-steady", "09c_kalman_lesson", 3, "conceptual", "what a steady acceleration hides")
+def _kf_steady():
+    return Choice({
+        "a": "The heading is seen as soon as the specific force has a horizontal part, but one "
+             "direction of ψ stays hidden while f is constant.",
+        "b": "Yes: the fixes see ψ only through −ψ × f, which is zero for ψ along f; in a steady "
+             "acceleration f is tilted from the vertical, so the hidden direction is the rotation "
+             "about that tilted f, and only a change of direction of f (a turn after a straight leg) "
+             "reveals everything.",
+        "c": "The tilts are seen through −g·ψ in every flight; the question is about the one "
+             "direction of ψ that −ψ × f cannot see.",
+        "d": "The rank of the observability matrix is one short in a steady acceleration too: "
+             "something stays hidden.",
+    }, "b")
