@@ -75,6 +75,9 @@ allocation:
     accel.bias: 1
     accel.scale_factor: 1
     accel.misalignment: 1
+    # the errors the aided solution leaves at the loss of GNSS
+    initial.heading: 1
+    initial.velocity: 1
     random: 1
 
 random:

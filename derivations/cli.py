@@ -233,6 +233,14 @@ def _markdown(p, entries, result) -> str:
               "| sensor | error | shall not exceed | alone, could reach |", "|---|---|---|---|"]
     for r in RR.rows(p):
         lines.append(f"| {r['sensor']} | {r['error']} | {RR.display(r['key'], b[r['key']])} | {r['display']} |")
+    lines += ["", "Errors the aided solution leaves at the loss of GNSS (requirements on the aided "
+              "solution; the outage starts with them):", "",
+              "| at the loss | error | shall not exceed | alone, could reach | governing flight (alone) |",
+              "|---|---|---|---|---|"]
+    for k, r in result["budget"]["initial"].items():
+        sensor, error = spec.LABEL[k]
+        lines.append(f"| {sensor} | {error} | {r['allocated_display']} | {r['display']} | "
+                     f"{r['governing_flight']} |")
     bud, sim = result["budget"], result["budget"]["simulated"]
     lines += ["", f"Budget: the deterministic errors take {bud['deterministic_share']:.3f} δr and the "
               f"random ones {bud['random_share']:.3f} δr at their worst times; together "
@@ -274,6 +282,11 @@ def _csv(p, entries, result) -> str:
         k = r["key"]
         w.writerow([k, r["sensor"], r["error"], r["si_unit"], _si(b[k]), _statistic("random"),
                     _si(r["spec"]), "", _si(c[k]), RR.display(k, b[k]), r["display"], "", "", p.source])
+    for k, r in result["budget"]["initial"].items():
+        sensor, error = spec.LABEL[k]
+        w.writerow([k, sensor, error, r["si_unit"], _si(r["allocated"]), _statistic("deterministic"),
+                    _si(r["spec"]), "", _si(c[k]), r["allocated_display"], r["display"],
+                    r["governing_flight"], _si(r["simulated_peak_ratio"]), p.source])
     return buf.getvalue().rstrip("\n")
 
 

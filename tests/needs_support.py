@@ -47,7 +47,8 @@ def needs_project(path, text, results=None):
         "'sphinx.ext.graphviz', 'derivations.book.trace']\n"
         f"globals().update({conf!r})\n", encoding="utf-8")
     stubs = ["07_specification", "08_verification", "03_solution", "04_levelling",
-             "05_heading_turn", "06_maximum", "09_budget", "09a_random_errors", "traceability"]
+             "05_heading_turn", "06_maximum", "09_budget", "09a_random_errors", "09b_aided_phase",
+             "traceability"]
     for name in stubs:
         (path / f"{name}.md").write_text(f"# {name}\n", encoding="utf-8")
     toc = "\n".join(["```{toctree}", *stubs, "```"])

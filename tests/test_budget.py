@@ -86,7 +86,7 @@ def test_weighted_with_equal_weights_beats_equal_fractions_in_the_sum(small, sma
     q = SMALL.with_overrides(allocation_weights={k: 1.0 for k in params.ALLOCATION_KEYS})
     w = BU.allocate(q, "weighted")
     # equal fractions are feasible and above the floors, so the programme's sum is at least theirs
-    assert sum(w.x) + w.z >= 7 * small.z * (1 - 1e-6)
+    assert sum(w.x) + w.z >= (len(BU.KEYS) + 1) * small.z * (1 - 1e-6)
     assert all(x >= c * (1 - 1e-9) for x, c in zip(w.x, w.x_conservative))
     assert _dense_peak(small_terms, w.x, w.z) <= 1.0 + 1e-9
 
@@ -177,3 +177,64 @@ def test_cli_bad_allocation_exit_2():
     r = _cli("table", "--allocation", "fair")
     assert r.returncode == 2
     assert r.stdout == "" and len(r.stderr.strip().splitlines()) == 1 and "--allocation" in r.stderr
+
+
+# --------------------------------------------------------------------------
+# the errors left at the loss as rows of the budget
+# --------------------------------------------------------------------------
+
+def test_the_initial_rows_are_rows_of_the_budget():
+    """initial.heading and initial.velocity are allocated like every row: the same
+    fraction of their single-error bounds, and they take room: without them the
+    unit's joint peak falls below the ceiling the allocation is made for."""
+    a = BU.allocate(P)
+    b = BU.bounds(P)
+    assert BU.KEYS[-2:] == spec.INITIAL_KEYS
+    for k in spec.INITIAL_KEYS:
+        assert 0 < b[k] < spec.bound(k, P)
+        assert b[k] / spec.bound(k, P) == pytest.approx(a.z, rel=1e-12)
+    # the verdict's evaluation of the joint model (metres, every enumerated flight)
+    from derivations.specification import verdict as V
+    full = V.joint(P, b).peak / P.delta_r
+    without = V.joint(P, {k: v for k, v in b.items() if k not in spec.INITIAL_KEYS}).peak / P.delta_r
+    assert full <= (1 - P.margin) * (1 + 1e-9)
+    assert full == pytest.approx(1 - P.margin, rel=5e-3)     # the enumerated flights, unrefined
+    assert without < full * 0.99
+
+
+def test_velocity_row_bound_is_the_schuler_step_response():
+    """Independently of the search: a horizontal velocity error δv₀ gives each channel
+    δv₀·sin νt/ν; with both axes at ±b (a box) the peak within the outage is
+    √2·b·sin(ν t_out)/ν in straight flight (ν t_out < π/2), so the single-error bound
+    is (1 − m)·δr·ν / (√2·sin ν t_out). The row's model (the Earth and transport
+    rates, Coriolis) is within 2 % of it."""
+    nu = math.sqrt(P.gravity / P.radius)
+    assert nu * P.outage < math.pi / 2
+    closed = (1 - P.margin) * P.delta_r * nu / (math.sqrt(2) * math.sin(nu * P.outage))
+    assert spec.bound("initial.velocity", P.with_overrides(horizon="outage")) == pytest.approx(closed, rel=0.02)
+
+
+def test_heading_row_model_follows_pyins_started_with_the_error():
+    """The heading row uses the Earth and transport rates (initial_errors.EARTH): on
+    every checked flight that response is within 10 % of pyins' strapdown integrator
+    (an ideal IMU started with 0.1° of heading error) over the window, where the
+    book's model, which gives nothing in straight flight, is not."""
+    from derivations.specification import initial_errors as IE
+    from derivations.verification import initial_errors as VI
+    assert IE.EARTH["initial.heading"] is True
+    checks = [c for c in VI.check(P) if c.error == "heading"]
+    assert len(checks) == 5
+    assert max(c.earth_error for c in checks) < 0.10
+    straight = next(c for c in checks if c.flight == "straight")
+    assert straight.book_peak == 0.0 and straight.pyins_peak > 0.5 * straight.earth_peak > 0
+
+
+def test_cli_json_carries_the_initial_rows():
+    r = _cli("table", "--format", "json")
+    assert r.returncode == 0 and r.stderr == ""
+    ini = json.loads(r.stdout)["budget"]["initial"]
+    b = BU.bounds(P)
+    assert set(ini) == set(spec.INITIAL_KEYS)
+    for k, row in ini.items():
+        assert row["allocated"] == pytest.approx(b[k], rel=1e-9) and row["allocated"] < row["spec"]
+        assert row["verified"] is True and 0.9 <= row["simulated_peak_ratio"] <= 1.0

@@ -100,7 +100,7 @@ def test_cli_md_and_csv():
     assert md.returncode == 0 and md.stdout.count("\n|") >= 7
     csv = _cli("table", "--format", "csv", "--horizon", "outage")
     # header + six deterministic rows + four random rows (issue 12)
-    assert csv.returncode == 0 and len(csv.stdout.strip().splitlines()) == 1 + 6 + 4
+    assert csv.returncode == 0 and len(csv.stdout.strip().splitlines()) == 1 + 6 + 4 + 2
 
 
 # --------------------------------------------------------------------------
@@ -264,7 +264,7 @@ def test_default_file_is_the_current_directorys_and_every_format_names_it(
     assert rc == 0 and f"Parameters: {local}" in out and "δr = 7408 m" in out
     rc, out, _ = _main(capsys, "--format", "csv")
     rows = list(__import__("csv").DictReader(out.splitlines()))
-    assert rc == 0 and len(rows) == 6 + 4 and {r["parameters_file"] for r in rows} == {str(local)}
+    assert rc == 0 and len(rows) == 6 + 4 + 2 and {r["parameters_file"] for r in rows} == {str(local)}
     # no file here: the repository's, and it says so
     local.unlink()
     rc, out, _ = _main(capsys)

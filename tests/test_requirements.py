@@ -55,7 +55,8 @@ def _reqs(needs):
 @needs_build
 def test_one_system_requirement_and_one_requirement_per_row(needs, cli):
     reqs = _reqs(needs)
-    assert sorted(reqs) == sorted(list(cli["bounds"]) + list(cli["random"]["rows"]))
+    assert sorted(reqs) == sorted(list(cli["bounds"]) + list(cli["random"]["rows"])
+                                  + list(cli["budget"]["initial"]))
     unit = needs["REQ-UNIT"]
     assert unit["type"] == "req" and not unit.get("row")
     for n in reqs.values():
@@ -89,6 +90,14 @@ def test_values_units_and_statuses_match_the_cli(needs, cli):
         # the statement a reviewer reads carries the same number and unit
         assert f"{n['value']}{'' if n['unit'] == '″' else ' '}{n['unit']}" in n["content"]
         assert n["governing_flight"] == " ".join(cli["budget"]["governing_flight"].split())
+    # the requirements on the aided solution: the errors at the loss
+    for key, row in cli["budget"]["initial"].items():
+        n = reqs[key]
+        unit = {"°": U.deg, "m/s": U.m / U.s}[n["unit"]]
+        si = {"rad": U.rad, "m/s": U.m / U.s}[row["si_unit"]]
+        assert (float(n["value"]) * unit).to(si).magnitude == pytest.approx(row["allocated"], rel=5e-3)
+        assert (float(n["alone"]) * unit).to(si).magnitude == pytest.approx(row["spec"], rel=5e-3)
+        assert n["status"] == ("passed" if row["verified"] and sim["verified"] else "failed"), key
     units = {"°/√h": U.deg / U.hour ** 0.5, "°/h": U.deg / U.hour, "m/s/√h": U.m / U.s / U.hour ** 0.5,
              "µg": 1e-6 * 9.80665 * U.m / U.s ** 2}
     si = {"rad/s^0.5": U.rad / U.s ** 0.5, "rad/s": U.rad / U.s, "m/s^1.5": U.m / U.s ** 1.5,
@@ -146,7 +155,7 @@ def test_a_failed_verification_fails_the_build(tmp_path):
     needs = json.loads((tmp_path / "ok" / "_build" / "needs.json").read_text(encoding="utf-8"))
     needs = needs["versions"][needs["current_version"]]["needs"]
     # the unit, ten sensor requirements, the joint verification and six rows alone (and their tests)
-    assert sum(n["type"] in ("req", "test") for n in needs.values()) == 1 + 10 + 1 + 6
+    assert sum(n["type"] in ("req", "test") for n in needs.values()) == 1 + 10 + 2 + 1 + 6 + 2   # the errors at the loss: two requirements, two -ALONE checks
     data = _data(p, [0.99] * 5 + [1.01])
     bad = needs_project(tmp_path / "bad", RQ.myst(RQ.rows(p, data), p, RQ.unit(p, data)))
     assert bad.returncode != 0

@@ -31,7 +31,9 @@ def test_the_allocated_limits_reach_exactly_the_budget_peak():
     # searched refined ones, which can only be higher)
     j = V.joint(P, ALLOCATED)
     assert j.peak / P.delta_r <= 1 - P.margin + 1e-9
-    assert j.peak / P.delta_r == pytest.approx((1 - P.margin) * B.allocate(P).peak, rel=2e-3)
+    # (5e-3: the heading row at the loss peaks between the grid's turn angles, and the
+    # budget's refined governing flight is not among the enumerated ones)
+    assert j.peak / P.delta_r == pytest.approx((1 - P.margin) * B.allocate(P).peak, rel=5e-3)
     assert j.flights == len(E.flights(P))
 
 
@@ -95,18 +97,48 @@ def test_every_product_has_a_verdict_and_the_named_ones_are_right():
         assert all(math.isfinite(s.joint.peak) for s in v.scenarios)
 
 
-def test_a_turn_on_repeatability_is_not_comparable_and_counts_as_missing():
-    stim = V.for_product(_products()["STIM300"], P)
-    assert stim.status["accel.bias"] == V.NOT_COMPARABLE
-    assert "accel.bias" in stim.missing
-    assert "estimates it before the loss" in dict(stim.not_comparable)["accel.bias"]
-    mpu = V.for_product(_products()["MPU-6050"], P)
-    assert mpu.status["gyro.drift"] == V.NOT_COMPARABLE      # ±20 °/s initial tolerance
+def test_a_turn_on_bias_enters_as_its_residual_at_the_loss():
+    """A turn-on repeatability is estimated by the aided filter before the loss: the
+    verdict uses k·σ of the covariance analysis' residual of that bias at the loss
+    (the largest axis), not the figure, and says so."""
+    from derivations.specification import aided as AD, filter_figures as FF
+    pr = _products()["STIM300"]
+    stim = V.for_product(pr, P)
+    assert "accel.bias" not in stim.missing
+    assert "residual at the loss" in dict(stim.caveats)["accel.bias"]
+    imu, _ = FF.convert(pr.figures, P)
+    res = AD.analyse(imu, P).residuals()
+    k = RR.k_factor(P.random_reading)
+    resid = k * max(res[f"accel bias {a}"] for a in "XYZ")
+    assert stim.main.figures["accel.bias"] == pytest.approx(resid, rel=1e-12)
+    assert resid / k < 0.5 * pr.figures["accel.bias"].value  # the filter did estimate it (σ against σ)
+    assert stim.status["accel.bias"] == (V.MET if resid <= ALLOCATED["accel.bias"] else V.NOT_MET)
 
 
-def test_a_one_sigma_figure_against_a_maximum_is_said_plainly():
-    hg = V.for_product(_products()["HG9900"], P)
-    assert "1σ figure compared with a maximum" in dict(hg.caveats)["gyro.drift"]
+def test_the_outage_starts_from_the_state_the_filter_achieves():
+    """The verdict's initial.* rows are k·σ of the covariance analysis' heading and
+    velocity at the loss for the product's figures; with them the joint peak is larger
+    than from a perfect state, and the initial rows are judged against their limits."""
+    from derivations.specification import aided as AD, filter_figures as FF
+    pr = _products()["HG1700"]
+    v = V.for_product(pr, P)
+    imu, _ = FF.convert(pr.figures, P)
+    res = AD.analyse(imu, P).residuals()
+    k = RR.k_factor(P.random_reading)
+    assert v.achieved.values["initial.heading"] == pytest.approx(k * res["heading"], rel=1e-12)
+    assert v.achieved.values["initial.velocity"] == pytest.approx(
+        k * max(res["velocity N1"], res["velocity E1"]), rel=1e-12)
+    s = v.main
+    assert s.figures["initial.heading"] == v.achieved.values["initial.heading"] > 0
+    perfect = V.joint(P, {**s.figures, "initial.heading": 0.0, "initial.velocity": 0.0})
+    assert s.joint.peak > perfect.peak
+    assert s.joint.share("initial.heading") > 0
+    for key in V.INITIAL_KEYS:
+        want = V.MET if v.achieved.values[key] <= ALLOCATED[key] else V.NOT_MET
+        assert v.status[key] == want
+    # typed, the errors at the loss replace the analysis'
+    t = V.for_figures({**ALLOCATED, "initial.heading": 0.0, "initial.velocity": 0.0}, P)
+    assert t.main.figures["initial.heading"] == 0.0 and t.achieved.typed
 
 
 def test_cannot_say_gives_both_and_calls_neither_the_prediction(capsys):
@@ -264,8 +296,14 @@ def test_the_matrix_has_every_product_every_requirement_and_the_unit_last():
     verdicts = V.every_product(P)
     m = V.matrix(verdicts)
     assert list(m.columns) == [pr.name for pr in products.load()]
-    assert list(m.index) == list(V.ALL_KEYS) + ["unit"]
-    assert m.loc["accel.bias", "STIM300"] == V.NOT_COMPARABLE
+    assert list(m.index) == list(V.ALL_KEYS) + list(V.INITIAL_KEYS) + ["unit"]
+    # a turn-on repeatability is judged as its residual at the loss, never "not comparable"
+    stim = verdicts["STIM300"]
+    assert m.loc["accel.bias", "STIM300"] == (V.MET if stim.main.figures["accel.bias"]
+                                              <= ALLOCATED["accel.bias"] else V.NOT_MET)
+    for key in V.INITIAL_KEYS:                 # the aided solution against its requirement
+        assert m.loc[key, "HG1700"] == (V.MET if verdicts["HG1700"].achieved.values[key]
+                                        <= ALLOCATED[key] else V.NOT_MET)
     assert m.loc["gyro.misalignment", "HG9900"] == V.NOT_PUBLISHED
     assert m.loc["unit", "MPU-6050"] == V.FAILS
     assert m.loc["unit", "HG9900"] == "cannot say (meets on condition)"
@@ -281,7 +319,7 @@ def test_each_requirement_object_carries_its_compliance_and_links_the_matrix():
     data = RQ.cli_json(P)
     text = RQ.myst(RQ.rows(P, data), P, RQ.unit(P, data), compliance=verdicts)
     blocks = [b for b in text.split("```{req}")[1:]]
-    assert len(blocks) == 1 + len(V.ALL_KEYS)
+    assert len(blocks) == 1 + len(V.ALL_KEYS) + len(V.INITIAL_KEYS)
     for b in blocks:
         assert ":compliance: " in b and "{ref}`the compliance matrix <compliance>`" in b
     assert "fails: " in RQ.compliance_text(verdicts, "unit")
@@ -297,7 +335,8 @@ def test_csv_has_every_row_and_the_verdict(capsys):
     assert [r["key"] for r in rows] == list(V.ALL_KEYS)
     assert {r["verdict"] for r in rows} == {"fails"}
     by = {r["key"]: r for r in rows}
-    assert by["accel.bias"]["status"] == "not comparable" and by["accel.bias"]["used"] == "false"
+    # a turn-on repeatability enters as its residual at the loss (used, judged against the limit)
+    assert by["accel.bias"]["status"] in ("met", "not met") and by["accel.bias"]["used"] == "true"
     assert by["gyro.drift"]["value"] == "" and float(by["gyro.drift"]["allocated"]) > 0
     assert not any("nan" in v.lower() or "inf" in v.lower() for r in rows for v in r.values()
                    if v and v[0].isdigit())

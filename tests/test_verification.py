@@ -65,6 +65,23 @@ def test_published_bound_holds_on_its_governing_flight(key):
     assert c.ratio >= 0.90, (key, c.ratio)        # and not needlessly loose
 
 
+@pytest.mark.parametrize("key", spec.INITIAL_KEYS)
+def test_initial_error_bound_holds_on_its_governing_flight(key):
+    """The verification object of an initial-error row alone (VER-INIT-…-ALONE): pyins'
+    strapdown integrator, an ideal IMU started with the error at its single-error
+    bound (every axis, the worst signs of the linear model), on the envelope flight
+    that governs it, stays within δr at every time of the reading, and is tight:
+    the model the row uses (the Earth and transport rates for the heading) is
+    within the margin of pyins."""
+    from derivations.specification import initial_errors as IE
+    p = params.load()
+    c = V.initial_check(key, p)
+    assert c.bound == spec.bound(key, p) == IE.bound(key, p)
+    assert c.ratio <= 1.0, (key, c.ratio)
+    assert c.ratio >= 0.90, (key, c.ratio)
+    assert c.linear_ratio == pytest.approx(1 - p.margin, rel=1e-6)
+
+
 def test_the_unit_at_its_limits_holds_on_the_joint_governing_flight():
     """The verification object of the unit (VER-UNIT), run as a test: at the book's
     parameter file, every deterministic error at its jointly sufficient limit at
@@ -76,6 +93,8 @@ def test_the_unit_at_its_limits_holds_on_the_joint_governing_flight():
     j = V.joint_check(p)
     a = budget.allocate(p)
     assert j.flight == a.governing
+    # the outage starts with the errors left at the loss at their allocated values
+    assert len(j.signs) == 27
     assert j.ratio <= 1.0, j
     assert 0.90 <= j.deterministic_ratio <= 1.0, j
     # the linear model on the same flight is at the ceiling the allocation was made for

@@ -61,6 +61,8 @@ IDS = {
     "gyro.bias_instability": "GYRO-BI",
     "accel.vrw": "ACC-VRW",
     "accel.bias_instability": "ACC-BI",
+    "initial.heading": "INIT-HEADING",
+    "initial.velocity": "INIT-VEL",
 }
 
 #: the quantity a requirement limits, as the sentence names it
@@ -75,6 +77,8 @@ SUBJECT = {
     "gyro.bias_instability": "The in-run bias instability (Gauss–Markov σ) of each gyro",
     "accel.vrw": "The velocity random walk of each accelerometer",
     "accel.bias_instability": "The in-run bias instability (Gauss–Markov σ) of each accelerometer",
+    "initial.heading": "The heading error the aided solution leaves at the loss of GNSS",
+    "initial.velocity": "Each horizontal velocity error the aided solution leaves at the loss of GNSS",
 }
 
 #: the theory page where the row's mechanism is derived (the bound itself is
@@ -90,7 +94,13 @@ THEORY = {
     "gyro.bias_instability": "09a_random_errors",
     "accel.vrw": "09a_random_errors",
     "accel.bias_instability": "09a_random_errors",
+    "initial.heading": "09b_aided_phase",
+    "initial.velocity": "09b_aided_phase",
 }
+
+#: the title of each requirement on the aided solution
+INITIAL_TITLE = {"initial.heading": "Heading error at the loss of GNSS",
+                 "initial.velocity": "Horizontal velocity error at the loss of GNSS"}
 
 
 #: the verification methods a requirement may state
@@ -106,6 +116,9 @@ TESTS = {
     **{f"VER-{IDS[key]}-ALONE": (
         f"tests/test_verification.py::test_published_bound_holds_on_its_governing_flight[{key}]",)
        for key in spec.ROW_KEYS},
+    **{f"VER-{IDS[key]}-ALONE": (
+        f"tests/test_verification.py::test_initial_error_bound_holds_on_its_governing_flight[{key}]",)
+       for key in spec.INITIAL_KEYS},
     UNIT_VER: ("tests/test_verification.py::test_the_unit_at_its_limits_holds_on_the_joint_governing_flight",),
     UNIT_MC: ("tests/test_random_errors.py::test_the_unit_by_monte_carlo_within_delta_r",),
 }
@@ -150,7 +163,7 @@ def number(x: float) -> str:
 
 
 def _in_unit(key: str, value: float) -> tuple[float, str]:
-    if key in spec.ROW_KEYS:
+    if key in spec.BUDGET_KEYS:
         return spec.in_unit(key, value)
     return RR.to_datasheet(key, value), RR.UNIT_LABEL[RR.ROWS[key][3]]
 
@@ -270,6 +283,20 @@ def rows(p: Parameters, data: dict | None = None) -> list[Requirement]:
             simulated_peak_ratio=None, theory=THEORY[key],
             status="passed" if unit_ok else "failed", verified_by=(UNIT_VER, UNIT_MC),
             tests=TESTS[UNIT_MC]))
+    # the errors at the loss: requirements on the aided solution
+    for key, b in bud.get("initial", {}).items():
+        value, unit = spec.in_unit(key, b["allocated"])
+        alone, _ = spec.in_unit(key, b["spec"])
+        ok = unit_ok and b["verified"]
+        out.append(Requirement(
+            key=key, id=req_id(key), kind="deterministic", title=INITIAL_TITLE[key],
+            statement=f"{SUBJECT[key]} shall not exceed {with_unit(value, unit)}.",
+            value=value, unit=unit, value_si=b["allocated"], si_unit=b["si_unit"],
+            statistic=b["statistic"], alone=alone, fraction=b["allocated"] / b["spec"],
+            paper_value=None, governing_flight=bud["governing_flight"],
+            alone_flight=b["governing_flight"], simulated_peak_ratio=b["simulated_peak_ratio"],
+            theory=THEORY[key], status="passed" if ok else "failed",
+            verified_by=(UNIT_VER, ver_id(key)), tests=TESTS[ver_id(key)]))
     return out
 
 
@@ -440,8 +467,9 @@ def myst(reqs: list[Requirement], p: Parameters, top: UnitRequirement | None = N
         f":simulated_peak_ratio: {top.simulated_peak_ratio:.3f}",
         *_checked_by(TESTS[UNIT_VER], "simulation"),
         "",
-        f"The strapdown simulation (pyins) with every deterministic error at its limit at once, "
-        f"the signs of all 24 axes chosen jointly for the worst case, on the governing joint "
+        f"The strapdown simulation (pyins) with every deterministic error at its limit at once "
+        f"and the outage started with the errors left at the loss at theirs, the signs of every "
+        f"axis chosen jointly for the worst case, on the governing joint "
         f"flight, plus k·σ of the random errors at their limits: the error reaches "
         f"{top.simulated_peak_ratio:.3f} δr (the deterministic part uses "
         f"{top.deterministic_ratio:.3f} of the room the random part leaves): **{top.status}** "

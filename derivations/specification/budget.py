@@ -13,7 +13,7 @@ The constraint is linear in the limits
 Row i at the limit bᵢ = xᵢ·specᵢ (a fraction xᵢ of its published bound) gives,
 with every axis at ±bᵢ, the position error Σₐ sₐ·bᵢ·Eₐ(f, t) on flight f at time
 t (the envelope's linear model, per unit error, :func:`envelope.response`;
-sₐ = ±1 per axis). The worst signs of all 24 axes together, for one flight and
+sₐ = ±1 per axis). The worst signs of all 27 axes together, for one flight and
 time, give the largest |Σ sₐ cₐ| over sign patterns, which equals the largest
 projection max over unit vectors u of Σₐ |cₐ·u| (the support function of the
 sum of ± vectors). The random errors, independent of the deterministic ones,
@@ -26,6 +26,19 @@ alone reaches (1 − m)·δr), the unit's constraint is
 wᵢ(f, t, u) = Σ_{a ∈ i} |Êₐ(f, t)·u|, with the four random rows at the common
 fraction z of their single bounds (k·σ(t) = z·δr·ρ(t)) and r(t) = ρ(t)/(1 − m).
 The margin m covers the total, as it does each published bound.
+
+The errors left at the loss are rows too
+----------------------------------------
+Besides the six sensor rows (24 axes), the outage starts from the state the aided
+filter leaves: ``initial.heading`` (one axis, rad) and ``initial.velocity`` (the
+N1 and E1 axes, m/s), their per-unit responses along every flight from
+:mod:`derivations.specification.initial_errors` (derived with SymPy there), their
+single-error bounds from the same envelope search (:func:`initial_errors.envelope_bounds`).
+The heading row flies the model with the Earth and transport rates
+(``initial_errors.EARTH``): the book's one-channel model gives a heading error
+nothing in straight flight and is 18 % under to 10 % over pyins within the
+outage, the Earth-rate model follows pyins within the margin. Their allocated
+values are requirements on the aided solution (KEYS order: the six, then these two).
 
 Solved by a real optimiser
 --------------------------
@@ -71,11 +84,15 @@ import numpy as np
 
 from ..common.cache import disk_cache
 from . import envelope as E
+from . import initial_errors as IE
 from . import random_rows as RR
 from . import spec
 from .params import ParameterError, Parameters
 
 ROW_KEYS = spec.ROW_KEYS
+#: every deterministic row of the joint budget: the six sensor rows, then the errors
+#: left at the loss (:mod:`derivations.specification.initial_errors`)
+KEYS = spec.BUDGET_KEYS
 RANDOM_KEYS = RR.ROW_KEYS
 METHODS = ("equal", "weighted")
 #: row key -> (pyins sensor, pyins error kind)
@@ -160,14 +177,14 @@ class Terms:
 
     flight: object
     time: np.ndarray            # (T,) [s], the window's times
-    E: np.ndarray               # (24, T, 2) Êₐ: per-unit response / the row's peak
-    rows: np.ndarray            # (24,) index of each axis' row in ROW_KEYS
+    E: np.ndarray               # (27, T, 2) Êₐ: per-unit response / the row's peak
+    rows: np.ndarray            # (27,) index of each axis' row in KEYS
     r: np.ndarray               # (T,) random term per unit z: ρ(t)/(1 − m)
 
     def w(self, t_index, u) -> np.ndarray:
-        """wᵢ(f, t, u) for every row at one time and direction: (6,)."""
+        """wᵢ(f, t, u) for every row at one time and direction: (8,), KEYS order."""
         proj = np.abs(self.E[:, t_index, :] @ u)
-        return np.bincount(self.rows, weights=proj, minlength=len(ROW_KEYS))
+        return np.bincount(self.rows, weights=proj, minlength=len(KEYS))
 
     def load(self, x: np.ndarray, z: float):
         """Σᵢ xᵢ wᵢ(t, u*) + z r(t) at every time, with the worst u*: (g, u, signs)."""
@@ -216,12 +233,15 @@ class Batch:
     def cut(self, col: int, u) -> tuple[np.ndarray, float]:
         """The cut (wᵢ at column ``col`` and direction ``u``, r there)."""
         proj = np.abs(self.E[:, col, :] @ u)
-        return np.bincount(self.rows, weights=proj, minlength=len(ROW_KEYS)), float(self.r[col])
+        return np.bincount(self.rows, weights=proj, minlength=len(KEYS)), float(self.r[col])
 
 
 def _peaks_per_unit(p: Parameters, h: str) -> np.ndarray:
+    """Each row's largest peak alone over the envelope, per unit error: KEYS order."""
     eb = E.envelope_bounds(p)
-    return np.array([eb[(k, h)].peak_per_unit for k in ROW_KEYS])
+    ib = IE.envelope_bounds(p)
+    return np.array([eb[(k, h)].peak_per_unit for k in ROW_KEYS]
+                    + [ib[(k, h)].peak_per_unit for k in IE.ROW_KEYS])
 
 
 #: the step [s] at which ρ(t) is evaluated, then interpolated (it is smooth:
@@ -259,9 +279,11 @@ def terms(f, p: Parameters, h: str, dt: float = E.DT) -> Terms:
     P = _peaks_per_unit(p, h)
     r = E.response(f, p, dt)
     mask = r.masks(p)[h][1]
+    responses = dict(r.rows)
+    responses.update(IE.rows(f, p, dt))
     blocks, rows = [], []
-    for i, key in enumerate(ROW_KEYS):
-        e = r.rows[key]
+    for i, key in enumerate(KEYS):
+        e = responses[key]
         if key == "gyro.drift" and h == "worst":
             e = _held(e, r.time, p.outage)
         blocks.append(e / P[i] if P[i] > 0 else np.zeros_like(e))
@@ -289,12 +311,12 @@ def weights(p: Parameters, method: str | None = None) -> tuple[np.ndarray, float
         raise ParameterError(f"allocation.method: {method!r} is not allowed; use one of "
                              f"{', '.join(METHODS)}")
     if method == "equal":
-        return np.ones(len(ROW_KEYS)), 1.0
+        return np.ones(len(KEYS)), 1.0
     if not p.allocation_weights:
         raise ParameterError("allocation.weights: missing (the weighted allocation needs a weight "
                              "per row and one for the random rows)")
     w = dict(p.allocation_weights)
-    return np.array([w[k] for k in ROW_KEYS]), float(w["random"])
+    return np.array([w[k] for k in KEYS]), float(w["random"])
 
 
 def _rho_max(p: Parameters) -> float:
@@ -321,7 +343,7 @@ class JointAllocation:
 
     method: str
     horizon: str
-    x: tuple                    # fraction of each published bound, ROW_KEYS order
+    x: tuple                    # fraction of each single-error bound, KEYS order
     z: float                    # fraction of each random row's single bound
     x_conservative: tuple
     z_conservative: float
@@ -330,7 +352,7 @@ class JointAllocation:
     random_peak: float          # max over the window of z·r(t) (the random part, same unit)
     governing: object           # envelope.Flight of the joint worst case
     governing_time: float       # [s] after the loss of GNSS
-    signs: tuple                # the worst joint signs of the 24 axes there
+    signs: tuple                # the worst joint signs of the 27 axes there
     direction: tuple            # the worst direction u there
     flights: int                # flights searched
     cuts: int                   # cutting planes used
@@ -339,7 +361,7 @@ class JointAllocation:
     tradeoff_det: tuple         # max over flights of the deterministic load at x = 1, per time
 
     def fraction(self, key: str) -> float:
-        return self.x[ROW_KEYS.index(key)] if key in ROW_KEYS else self.z
+        return self.x[KEYS.index(key)] if key in KEYS else self.z
 
 
 def allocate(p: Parameters, method: str | None = None, horizon: str | None = None,
@@ -375,7 +397,7 @@ def _solve(cuts_w, cuts_r, method, costs, x_lo, z_lo, active):
     excites (``active`` False) is held at its conservative fraction (its bound
     is not limited by the envelope either way)."""
     from scipy.optimize import linprog
-    n = len(ROW_KEYS)
+    n = len(KEYS)
     A = np.column_stack([np.asarray(cuts_w), np.asarray(cuts_r)])
     b = np.ones(len(cuts_r))
     if method == "equal":
@@ -405,7 +427,7 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
     x_lo, z_lo = conservative(p, method)
     costs = weights(p, method)
     active = _peaks_per_unit(p, h) > 0
-    n = len(ROW_KEYS)
+    n = len(KEYS)
     cuts_w, cuts_r = [], []
     rounds = 0
 
@@ -523,7 +545,7 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
 def _deterministic_envelope(batch: Batch, grid):
     """max over the flights of the deterministic load at x = 1 (every row at its
     published bound), per time of ``grid`` (the trade-off curve's input)."""
-    g = batch.load(np.ones(len(ROW_KEYS)), 0.0)[0]
+    g = batch.load(np.ones(len(KEYS)), 0.0)[0]
     out = np.zeros(len(grid))
     for tm, s in zip(batch.items, batch.starts):
         seg = g[s:s + len(tm.time)]
@@ -575,7 +597,7 @@ def plot_tradeoff(a: JointAllocation, p: Parameters):
             label="joint optimum (every flight searched)")
     rmax = max(a.rho[1]) / (1 - p.margin)
     z = np.asarray(df.index)
-    ax.plot(z, np.clip((1 - z * rmax) / len(ROW_KEYS), 0, None), color="0.4", ls="--",
+    ax.plot(z, np.clip((1 - z * rmax) / len(KEYS), 0, None), color="0.4", ls="--",
             label="conservative (triangle inequality)")
     lam_eq = float(np.mean(a.x)) if a.method == "equal" else None
     if lam_eq is not None:
@@ -599,7 +621,7 @@ def bounds(p: Parameters, method: str | None = None, horizon: str | None = None)
     """The allocated (jointly sufficient) limits, SI: every deterministic and random row."""
     a = allocate(p, method, horizon)
     h = horizon or p.horizon
-    out = {k: a.x[i] * spec.bound(k, p, h) for i, k in enumerate(ROW_KEYS)}
+    out = {k: a.x[i] * spec.bound(k, p, h) for i, k in enumerate(KEYS)}
     out.update({k: a.z * RR.bound(k, p) for k in RANDOM_KEYS})
     return out
 
@@ -608,7 +630,7 @@ def conservative_bounds(p: Parameters, method: str | None = None, horizon: str |
     """The triangle-inequality limits of the same shape, SI."""
     x, z = conservative(p, method)
     h = horizon or p.horizon
-    out = {k: x[i] * spec.bound(k, p, h) for i, k in enumerate(ROW_KEYS)}
+    out = {k: x[i] * spec.bound(k, p, h) for i, k in enumerate(KEYS)}
     out.update({k: z * RR.bound(k, p) for k in RANDOM_KEYS})
     return out
 
@@ -624,6 +646,7 @@ def json_section(p: Parameters, method: str | None = None) -> dict:
             "random_fraction": a.z, "random_fraction_conservative": a.z_conservative,
             "governing_flight": a.governing.describe(), "governing_time_s": a.governing_time,
             "flights": a.flights, "cuts": a.cuts,
+            "initial": initial_json(p, method),
             "rule": "sum over rows of x_i * w_i(f, t, u) + z * rho(t) / (1 - margin) <= 1 "
                     "for every flight f, time t and direction u"}
 
@@ -645,6 +668,24 @@ def json_extra(p: Parameters, method: str | None = None) -> dict:
     return out
 
 
+def initial_json(p: Parameters, method: str | None = None) -> dict:
+    """The errors at the loss as rows of the budget (SI): ``{key: {"si_unit", "spec",
+    "allocated", "allocated_fraction", "display", "allocated_display", "governing_flight",
+    "model", "statistic"}}``; their allocated values are requirements on the aided solution."""
+    a = allocate(p, method)
+    b = bounds(p, method)
+    out = {}
+    for k in IE.ROW_KEYS:
+        ib = IE.envelope_bounds(p)[(k, p.horizon)]
+        out[k] = {"si_unit": IE.SI_UNIT[k], "spec": ib.bound, "allocated": b[k],
+                  "allocated_fraction": a.x[KEYS.index(k)],
+                  "display": spec.display(k, ib.bound), "allocated_display": spec.display(k, b[k]),
+                  "governing_flight": ib.governing.describe(),
+                  "model": "Earth and transport rates" if IE.EARTH[k] else "the book's channel",
+                  "statistic": STATISTIC["deterministic"]}
+    return out
+
+
 #: what a limit of each kind of row means
 STATISTIC = {"deterministic": "maximum, each axis, either sign",
              "random": "one sigma of the process, each axis"}
@@ -656,7 +697,7 @@ def table(p: Parameters, method: str | None = None) -> pd.DataFrame:
     a = allocate(p, method)
     b, c = bounds(p, method), conservative_bounds(p, method)
     rows = []
-    for k in ROW_KEYS:
+    for k in KEYS:
         sensor, error = spec.LABEL[k]
         rows.append({"requirement": f"{sensor} {error}",
                      "alone (published)": spec.display(k, spec.bound(k, p)),
@@ -689,6 +730,13 @@ def signable_table(p: Parameters) -> pd.DataFrame:
                      "paper": spec._num(e.key, e.paper),
                      "alone / paper": f"{e.ratio:.2f}" if math.isfinite(e.ratio) else "—",
                      "governing flight (alone)": e.manoeuvre})
+    for k in IE.ROW_KEYS:
+        ib = IE.envelope_bounds(p)[(k, p.horizon)]
+        rows.append({"requirement": f"{spec.LABEL[k][0]} {spec.LABEL[k][1]}",
+                     "shall not exceed": spec._num(k, b[k]),
+                     "alone, could reach": spec._num(k, ib.bound),
+                     "unit": spec.in_unit(k, 1.0)[1], "paper": "—", "alone / paper": "—",
+                     "governing flight (alone)": ib.governing.describe()})
     for k in RANDOM_KEYS:
         value, unit = RR.display(k, b[k]).rsplit(" ", 1)
         rows.append({"requirement": f"{RR.ROWS[k][0]} {RR.ROWS[k][4]}",
@@ -710,7 +758,7 @@ def joint_peak(p: Parameters, det: dict, rand: dict | None = None, horizon: str 
     rows at ``rand`` (SI). Returns ``(ratio, flight, time)``."""
     h = horizon or p.horizon
     x = np.array([(det.get(k) or 0.0) / spec.bound(k, p, h) if math.isfinite(spec.bound(k, p, h))
-                  else 0.0 for k in ROW_KEYS]) / (1 - p.margin)
+                  else 0.0 for k in KEYS]) / (1 - p.margin)
     if rand:
         coarse = _rho_table(replace(p, source=""))[0]
         var = sum((rand[key] * RR.unit_sigma(key, p, coarse)) ** 2 for key in rand if rand[key])

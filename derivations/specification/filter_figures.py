@@ -25,6 +25,11 @@ factor from the derivation (:mod:`derivations.theory.allan`):
 
 A figure the datasheet does not publish is zero in the model and listed as
 such: the residuals are then those of the published figures only.
+
+The verdict of a product (:mod:`derivations.specification.verdict`) reads the
+analysis of these figures: the heading and velocity residuals at the loss are
+its ``initial.heading`` and ``initial.velocity`` rows, and a turn-on bias enters
+as its residual, each at k·σ (k of the probability reading, as the random rows).
 """
 from __future__ import annotations
 

@@ -51,6 +51,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from ..common.cache import disk_cache
 from ..theory import symbols as S
 from .envelope import DT, MARGIN_AFTER, Flight, segments
 from .params import Parameters
@@ -167,3 +168,114 @@ def disc_peak(E: np.ndarray, mask: np.ndarray | None = None):
         s = np.where(mask, s, -np.inf)
     k = int(np.argmax(s))
     return float(s[k]), k
+
+
+# --------------------------------------------------------------------------
+# the rows of the joint budget: which model, and the single-error bounds
+# --------------------------------------------------------------------------
+
+#: the model of each row in the budget (the envelope's search, the allocation, the
+#: verdict). The heading row takes the Earth and transport rates: in the book's model
+#: a heading error gives nothing in straight flight, and within the outage it is
+#: 18 % under to 10 % over pyins' strapdown integrator started with the error
+#: (:mod:`derivations.verification.initial_errors`), where the derived model with the
+#: rates follows it within a few percent, inside the stated margin. The velocity row
+#: takes the same run (its Earth-rate response is the book's δv₀·sin νt/ν plus the
+#: Coriolis coupling, within a percent of it over the outage, and it is the one
+#: computed with the heading's).
+EARTH = {"initial.heading": True, "initial.velocity": True}
+
+
+def rows(flight: Flight, p: Parameters, dt: float = DT) -> dict:
+    """``{key: (n_axes, T, 2)}``: the rows' responses per unit error in the budget's
+    model (:data:`EARTH`), on the envelope's grid."""
+    out, cache = {}, {}
+    for key in ROW_KEYS:
+        earth = EARTH[key]
+        if earth not in cache:
+            cache[earth] = response(flight, p, dt, earth=earth)
+        out[key] = cache[earth].rows[key]
+    return out
+
+
+@dataclass(frozen=True)
+class InitialBound:
+    """A row's single-error bound over the envelope (as :class:`envelope.RowBound`)."""
+
+    key: str
+    horizon: str
+    bound: float                 # (1 − m)·δr / peak per unit [SI]
+    linear_bound: float          # δr / peak per unit (no margin) [SI]
+    peak_per_unit: float         # [m per SI unit]
+    governing: object            # envelope.Flight
+    signs: tuple
+    peak_time: float             # [s] from the loss
+    flights: int
+
+
+def _row_peaks(f: Flight, p: Parameters, dt: float) -> dict:
+    """{(key, horizon): (peak, signs, time)} of both rows on one flight, worst signs."""
+    from . import envelope as E
+    t, V, hd, roll, events = sample(f, p, dt)
+    r = rows(f, p, dt)
+    masks = E.Response(f, t, r, events).masks(p)
+    out = {}
+    for key in ROW_KEYS:
+        for h, (peak, signs, k) in E._peaks(r[key], {h: masks[h][1] for h in E.HORIZONS}).items():
+            out[(key, h)] = (peak, signs, float(t[k]))
+    return out
+
+
+def envelope_bounds(p: Parameters, dt: float = DT) -> dict:
+    """``{(key, horizon): InitialBound}`` over every flight of :func:`envelope.flights`,
+    the governing flight refined (:func:`envelope.refine_flight`) and evaluated again at
+    :data:`envelope.FINE_DT`; cached in the process and on disk, per metre of δr."""
+    import dataclasses
+
+    from . import envelope as E
+    norm = dataclasses.replace(E.without_unread(p), delta_r=1.0, margin=0.0)
+    unit = _bounds_cached(norm, float(dt))
+    return {kh: dataclasses.replace(b, bound=(1 - p.margin) * p.delta_r * b.bound,
+                                    linear_bound=p.delta_r * b.linear_bound)
+            for kh, b in unit.items()}
+
+
+@lru_cache(maxsize=8)
+def _bounds_cached(p: Parameters, dt: float) -> dict:
+    return _bounds_disk(p, dt)
+
+
+@disk_cache
+def _bounds_disk(p: Parameters, dt: float) -> dict:
+    return _bounds_compute(p, dt)
+
+
+def _bounds_compute(p: Parameters, dt: float) -> dict:
+    from . import envelope as E
+    fl = E.flights(p)
+    peaks = [_row_peaks(f, p, dt) for f in fl]
+    out = {}
+    for key in ROW_KEYS:
+        for h in E.HORIZONS:
+            cs = [pk[(key, h)][0] for pk in peaks]
+            top = max(cs)
+            i = min((i for i, c in enumerate(cs) if c >= (1 - E.TIE) * top),
+                    key=lambda i: (len(fl[i].manoeuvres), fl[i].start, -cs[i]))
+            f, best = fl[i], cs[i]
+
+            def start_top(g):
+                return max(0.0, p.outage - E.duration(g, p)) if h == "outage" else max(0.0, p.outage - 1.0)
+
+            if f.manoeuvres:
+                best, f = E.refine_flight(f, p, lambda v: _row_peaks(v, p, dt)[(key, h)][0], best,
+                                          start_top)
+            peak, signs, tk = _row_peaks(f, p, E.FINE_DT)[(key, h)]
+            peak = max(peak, top * peak / best) if best > 0 else peak
+            out[(key, h)] = InitialBound(key, h, float(1.0 / peak), float(1.0 / peak), float(peak), f,
+                                         tuple(float(s) for s in signs), float(tk), len(fl))
+    return out
+
+
+def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
+    """The single-error bound of an initial-error row over the envelope, SI."""
+    return envelope_bounds(p)[(key, horizon or p.horizon)].bound

@@ -234,9 +234,11 @@ SECTIONS = {"requirement", "manoeuvres", "flight", "earth"}
 OPTIONAL_SECTIONS = {"allocation", "random", "aided"}
 ALLOCATION_METHODS = ("equal", "weighted")
 #: the weights of ``allocation.weights``: the relative cost of tightening each
-#: deterministic figure, and the four random rows together ("random")
+#: deterministic figure, the errors left at the loss (requirements on the aided
+#: solution), and the four random rows together ("random")
 ALLOCATION_KEYS = ("gyro.drift", "gyro.scale_factor", "gyro.misalignment",
-                   "accel.bias", "accel.scale_factor", "accel.misalignment", "random")
+                   "accel.bias", "accel.scale_factor", "accel.misalignment",
+                   "initial.heading", "initial.velocity", "random")
 
 
 def _field(name) -> Field:

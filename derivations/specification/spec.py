@@ -27,7 +27,13 @@ from .params import Q_, Parameters
 ROW_KEYS = ("gyro.drift", "gyro.scale_factor", "gyro.misalignment",
             "accel.bias", "accel.scale_factor", "accel.misalignment")
 
-SI_UNIT = {"gyro.drift": "rad/s", "gyro.scale_factor": "1", "gyro.misalignment": "rad",
+#: the errors left at the loss of GNSS by the aided solution: rows of the joint budget
+#: (:mod:`derivations.specification.initial_errors`), requirements on the aided solution
+INITIAL_KEYS = ("initial.heading", "initial.velocity")
+#: every deterministic row of the unit's joint budget
+BUDGET_KEYS = ROW_KEYS + INITIAL_KEYS
+
+SI_UNIT = {"initial.heading": "rad", "initial.velocity": "m/s", "gyro.drift": "rad/s", "gyro.scale_factor": "1", "gyro.misalignment": "rad",
            "accel.bias": "m/s^2", "accel.scale_factor": "1", "accel.misalignment": "rad"}
 
 LABEL = {
@@ -37,6 +43,8 @@ LABEL = {
     "accel.bias": ("accel", "bias Δa"),
     "accel.scale_factor": ("accel", "scale factor δka"),
     "accel.misalignment": ("accel", "misalignment a_max"),
+    "initial.heading": ("at the loss", "heading error δψ₀"),
+    "initial.velocity": ("at the loss", "horizontal velocity error δv₀"),
 }
 
 #: the characteristic manoeuvre of each row of the paper (single-manoeuvre bounds)
@@ -62,6 +70,9 @@ def _args(p: Parameters):
 
 def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
     """The published bound of a row over the envelope, SI (inf: not excited)."""
+    if key in INITIAL_KEYS:
+        from . import initial_errors
+        return initial_errors.bound(key, p, horizon or p.horizon)
     from . import envelope
     return envelope.bound(key, p, horizon or p.horizon)
 
@@ -109,6 +120,10 @@ def display(key: str, value: float) -> str:
         return f"{sig3(value)} m/s² ({sig3(Q_(value, 'm/s^2').to('ug0').magnitude)} µg)"
     if key == "accel.scale_factor":
         return f"{sig3(value * 100)} %"
+    if key == "initial.heading":
+        return f"{sig3(math.degrees(value))}°"
+    if key == "initial.velocity":
+        return f"{sig3(value)} m/s"
     raise KeyError(key)
 
 
@@ -124,6 +139,10 @@ def in_unit(key: str, value: float) -> tuple[float, str]:
         return Q_(value, "m/s^2").to("ug0").magnitude, "µg"
     if key == "accel.scale_factor":
         return value * 100, "%"
+    if key == "initial.heading":
+        return math.degrees(value), "°"
+    if key == "initial.velocity":
+        return value, "m/s"
     raise KeyError(key)
 
 

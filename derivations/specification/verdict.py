@@ -69,6 +69,9 @@ from .params import Parameters
 DET_KEYS = spec.ROW_KEYS
 RAND_KEYS = RR.ROW_KEYS
 ALL_KEYS = DET_KEYS + RAND_KEYS
+#: the errors the aided solution leaves at the loss: rows of the joint model whose
+#: value is not a datasheet figure but the covariance analysis' achieved state
+INITIAL_KEYS = spec.INITIAL_KEYS
 MEETS, FAILS, CANNOT_SAY = "meets", "fails", "cannot say"
 #: a figure against its allocated limit
 MET, NOT_MET, NOT_PUBLISHED, NOT_COMPARABLE = "met", "not met", "not published", "not comparable"
@@ -93,6 +96,12 @@ class Judged:
     statistic: str               # the datasheet's statistic ("" for a typed figure)
     used: bool                   # enters the verdict as the row's figure
     why: str                     # plain words: why not comparable, or the statistic caveat
+    model_value: float | None = None  # the value the verdict uses when it is not the
+                                      # figure (a turn-on bias: its residual at the loss)
+
+    @property
+    def used_value(self) -> float | None:
+        return (self.model_value if self.model_value is not None else self.value) if self.used else None
 
 
 def classify(key: str, value: float | None, kind: str = "", statistic: str = "") -> Judged:
@@ -116,6 +125,72 @@ def classify(key: str, value: float | None, kind: str = "", statistic: str = "")
                "a figure whose statistic the datasheet does not state, compared with a "
                "one-sigma limit")
     return Judged(key, value, kind, statistic, True, why)
+
+
+# --------------------------------------------------------------------------
+# the state the aided solution achieves at the loss
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Achieved:
+    """What the aided filter leaves at the loss for one unit's figures (SI): the
+    covariance analysis of :mod:`derivations.specification.aided` over the parameter
+    file's ``aided`` phase, the figures entered as :mod:`filter_figures` states them.
+    Each value is k·σ of the residual (k of the probability reading, as the random
+    rows are read): the heading, the larger horizontal velocity axis, the largest
+    axis of each turn-on bias's estimate."""
+
+    values: dict                 # initial.heading, initial.velocity, gyro.drift, accel.bias [SI]
+    sigma: dict                  # the residuals' σ, the same keys [SI]
+    k: float
+    loss: float                  # [s] from the start of aiding
+    typed: tuple = ()            # initial rows typed, not computed
+
+
+#: the product figures of a typed unit as the filter reads them (kind, statistic)
+TYPED_KINDS = {"gyro.arw": ("random walk", "1 sigma"), "accel.vrw": ("random walk", "1 sigma"),
+               "gyro.bias_instability": ("in-run bias instability (Allan minimum)", "1 sigma"),
+               "accel.bias_instability": ("in-run bias instability (Allan minimum)", "1 sigma")}
+
+
+def achieved(figures: dict, p: Parameters, name: str = "IMU") -> Achieved | None:
+    """The :class:`Achieved` state of ``figures`` ({row: products.Figure} of a product,
+    or {row: SI} typed: then only the random figures enter the filter, a typed bias
+    being the in-run bias the row limits); None when the file declares no aided phase."""
+    if p.aided is None:
+        return None
+    from . import aided as AD
+    from . import filter_figures as FF
+    if all(not hasattr(f, "kind") for f in figures.values()):
+        figures = {k: (v,) + TYPED_KINDS[k] for k, v in figures.items() if k in TYPED_KINDS and v}
+    imu, _ = FF.convert(figures, p, name)
+    # the filter does not read the requirement's δr, margin, reading or allocation:
+    # one analysis per unit whatever they are (cached on disk)
+    import dataclasses
+    unread = ("horizon", "margin", "random_reading", "allocation_method", "allocation_weights")
+    q = replace(p, delta_r=1.0, **{f.name: f.default for f in dataclasses.fields(p)
+                                   if f.name in unread and f.default is not dataclasses.MISSING})
+    an = AD.analyse(imu, q)
+    res = an.residuals()
+    sig = {"initial.heading": res["heading"],
+           "initial.velocity": max(res["velocity N1"], res["velocity E1"]),
+           "gyro.drift": max(res[f"gyro bias {a}"] for a in "XYZ"),
+           "accel.bias": max(res[f"accel bias {a}"] for a in "XYZ")}
+    k = RR.k_factor(p.random_reading)
+    return Achieved({key: k * v for key, v in sig.items()}, sig, k, float(an.loss))
+
+
+def _estimated(judged: Judged, ach: Achieved | None) -> Judged:
+    """A turn-on bias figure (filter_figures.TURN_ON) read as the filter sees it: its
+    residual at the loss, k·σ, is the bias the outage sees."""
+    from . import filter_figures as FF
+    if ach is None or judged.key not in BIAS_ROWS or judged.kind not in FF.TURN_ON \
+            or judged.value is None:
+        return judged
+    v = ach.values[judged.key]
+    return replace(judged, used=True, model_value=v,
+                   why=(f"a turn-on bias ({judged.kind}): the aided filter estimates it before the "
+                        f"loss; the verdict uses its residual at the loss, k·σ = {show(judged.key, v)}"))
 
 
 # --------------------------------------------------------------------------
@@ -182,9 +257,11 @@ def _random_radius(p: Parameters, rand: dict, times: np.ndarray) -> np.ndarray:
 
 def joint(p: Parameters, figures: dict, horizon: str | None = None, dt: float = E.DT) -> Joint:
     """The joint worst case of ``figures`` ({key: SI or None/0}) over the envelope
-    (cached in the process and on disk per parameter set and figures)."""
+    (cached in the process and on disk per parameter set and figures). The errors
+    left at the loss (``initial.heading`` [rad], ``initial.velocity`` [m/s]) are
+    figures too: zero when not given (a perfect state at the loss)."""
     h = horizon or p.horizon
-    figs = tuple((k, float(figures.get(k) or 0.0)) for k in ALL_KEYS)
+    figs = tuple((k, float(figures.get(k) or 0.0)) for k in ALL_KEYS + INITIAL_KEYS)
     return _joint_disk(_norm(p), figs, h, float(dt))
 
 
@@ -197,7 +274,7 @@ def _joint(p: Parameters, figs: tuple, h: str, dt: float) -> Joint:
     v = dict(figs)
     batch = _batch(p, h, dt)
     P = B._peaks_per_unit(p, h)
-    scale = np.array([P[i] * v[k] for i, k in enumerate(DET_KEYS)])     # metres per normalised unit
+    scale = np.array([P[i] * v[k] for i, k in enumerate(B.KEYS)])       # metres per normalised unit
     rand = {k: v[k] for k in RAND_KEYS}
     times = np.concatenate([tm.time for tm in batch.items])
     g, u = batch.load(scale, 0.0)                                        # D(f, t) [m], worst u
@@ -216,10 +293,10 @@ def _joint(p: Parameters, figs: tuple, h: str, dt: float) -> Joint:
         first_f = batch.items[int(np.searchsorted(batch.starts, j, side="right") - 1)].flight
     # the governing flight's series and the contributions along it (at its worst u(t))
     s, m = int(batch.starts[fi]), int(batch.sizes[fi])
-    Ec = tm.E * scale[tm.rows][:, None, None]                           # (24, T, 2) [m]
+    Ec = tm.E * scale[tm.rows][:, None, None]                           # (27, T, 2) [m]
     uu = u[s:s + m]
     proj = np.abs(np.einsum("atc,tc->at", Ec, uu))
-    contrib = {k: proj[tm.rows == i].sum(axis=0) for i, k in enumerate(DET_KEYS)}
+    contrib = {k: proj[tm.rows == i].sum(axis=0) for i, k in enumerate(B.KEYS)}
     sig = {k: (v[k] * RR.unit_sigma(k, p, np.minimum(tm.time, p.outage))) if v[k] else
            np.zeros(m) for k in RAND_KEYS}
     var = sum(x ** 2 for x in sig.values())
@@ -229,10 +306,11 @@ def _joint(p: Parameters, figs: tuple, h: str, dt: float) -> Joint:
             contrib[k] = np.where(var > 0, nr * sig[k] ** 2 / np.where(var > 0, var, 1.0), 0.0)
     jj = col - s
     peak = float(total[col])
-    shares = tuple((k, float(contrib[k][jj] / peak) if peak > 0 else 0.0) for k in ALL_KEYS)
+    keys = ALL_KEYS + INITIAL_KEYS
+    shares = tuple((k, float(contrib[k][jj] / peak) if peak > 0 else 0.0) for k in keys)
     series = (tuple(float(x) for x in tm.time), tuple(float(x) for x in g[s:s + m]),
               tuple(float(x) for x in nr),
-              {k: tuple(float(x) for x in contrib[k]) for k in ALL_KEYS})
+              {k: tuple(float(x) for x in contrib[k]) for k in keys})
     return Joint(figs, peak, float(g[col]), float(n[col]), tm.flight if peak > 0 else None,
                  float(times[col]), shares, first, first_f, series, len(batch.items))
 
@@ -275,6 +353,7 @@ class Verdict:
     scenarios: tuple             # Scenario (one: nothing missing; else zero and allocated)
     meets: bool | None           # None: cannot say
     p: Parameters = field(repr=False, default=None)
+    achieved: Achieved | None = None  # the state at the loss (None: no aided phase declared)
 
     @property
     def word(self) -> str:
@@ -312,13 +391,15 @@ def _clip(p, figures: dict) -> tuple[dict, tuple]:
 
 
 def judge(judged: dict, p: Parameters, name: str = "figures", allocated: dict | None = None,
-          horizon: str | None = None) -> Verdict:
-    """The verdict of the figures ``judged`` ({key: :class:`Judged`}, every row)."""
+          horizon: str | None = None, ach: Achieved | None = None) -> Verdict:
+    """The verdict of the figures ``judged`` ({key: :class:`Judged`}, every row), the
+    outage started from the achieved state ``ach`` (the errors at the loss at
+    their k·σ; a turn-on bias at its residual), or from a perfect one (None)."""
     h = horizon or p.horizon
     if allocated is None:
         allocated = B.bounds(p, None, h)
-    judged = {k: judged.get(k) or classify(k, None) for k in ALL_KEYS}
-    used = {k: (j.value if j.used else None) for k, j in judged.items()}
+    judged = {k: _estimated(judged.get(k) or classify(k, None), ach) for k in ALL_KEYS}
+    used = {k: j.used_value for k, j in judged.items()}
     missing = tuple(k for k in ALL_KEYS if used[k] is None and _needed(k, allocated))
     status = {}
     for k, j in judged.items():
@@ -327,22 +408,25 @@ def judge(judged: dict, p: Parameters, name: str = "figures", allocated: dict | 
         elif not j.used:
             status[k] = NOT_COMPARABLE
         else:
-            status[k] = MET if j.value <= allocated[k] else NOT_MET
+            status[k] = MET if j.used_value <= allocated[k] else NOT_MET
+    start = {k: (ach.values[k] if ach else 0.0) for k in INITIAL_KEYS}
+    for k in INITIAL_KEYS:
+        status[k] = (MET if start[k] <= allocated[k] else NOT_MET) if ach else NOT_PUBLISHED
 
     def scenario(label, figs):
         clipped, beyond = _clip(p, figs)
-        return Scenario(label, clipped, joint(p, clipped, h), beyond, p)
+        return Scenario(label, {**clipped, **start}, joint(p, {**clipped, **start}, h), beyond, p)
 
     if not missing:
         s = scenario("published", used)
         meets = s.meets if s.exact or not s.meets else None
-        return Verdict(name, judged, allocated, status, (), (s,), meets, p)
+        return Verdict(name, judged, allocated, status, (), (s,), meets, p, ach)
     zero = scenario("missing at zero", used)
     if not zero.meets:
-        return Verdict(name, judged, allocated, status, missing, (zero,), False, p)
+        return Verdict(name, judged, allocated, status, missing, (zero,), False, p, ach)
     at = scenario("missing at the allocated values",
                   {k: (allocated[k] if k in missing else v) for k, v in used.items()})
-    return Verdict(name, judged, allocated, status, missing, (zero, at), None, p)
+    return Verdict(name, judged, allocated, status, missing, (zero, at), None, p, ach)
 
 
 def _needed(key: str, allocated: dict) -> bool:
@@ -355,18 +439,37 @@ def for_product(product, p: Parameters, overrides: dict | None = None,
     """The verdict of a :class:`derivations.specification.products.Product`,
     figures optionally overridden by typed ones ({key: SI})."""
     judged = {}
+    overrides = dict(overrides or {})
+    typed_start = {k: overrides.pop(k) for k in INITIAL_KEYS if overrides.get(k) is not None}
     for k in ALL_KEYS:
         f = product.figures.get(k)
         judged[k] = classify(k, f.value, f.kind, f.statistic) if f else classify(k, None)
-    for k, v in (overrides or {}).items():
+    for k, v in overrides.items():
         judged[k] = classify(k, v)
-    return judge(judged, p, product.name, horizon=horizon)
+    figs = {k: f for k, f in product.figures.items() if k not in overrides}
+    figs.update({k: (v,) + TYPED_KINDS[k] for k, v in overrides.items() if k in TYPED_KINDS and v})
+    ach = _with_typed(achieved(figs, p, product.name), typed_start)
+    return judge(judged, p, product.name, horizon=horizon, ach=ach)
+
+
+def _with_typed(ach: Achieved | None, typed: dict) -> Achieved | None:
+    """The achieved state with the errors at the loss the user typed ({key: SI})."""
+    if not typed:
+        return ach
+    values = dict(ach.values) if ach else {}
+    values.update(typed)
+    sigma = dict(ach.sigma) if ach else {}
+    return Achieved(values, sigma, ach.k if ach else 0.0, ach.loss if ach else 0.0, tuple(typed))
 
 
 def for_figures(figures: dict, p: Parameters, name: str = "typed figures",
                 horizon: str | None = None) -> Verdict:
-    """The verdict of typed figures ({key: SI}); rows not typed are not published."""
-    return judge({k: classify(k, figures.get(k)) for k in ALL_KEYS}, p, name, horizon=horizon)
+    """The verdict of typed figures ({key: SI}); rows not typed are not published. The
+    errors at the loss are the covariance analysis' for the typed random figures,
+    unless typed too (``initial.heading`` [rad], ``initial.velocity`` [m/s])."""
+    typed = {k: figures[k] for k in INITIAL_KEYS if figures.get(k) is not None}
+    ach = _with_typed(achieved({k: v for k, v in figures.items() if k in ALL_KEYS}, p, name), typed)
+    return judge({k: classify(k, figures.get(k)) for k in ALL_KEYS}, p, name, horizon=horizon, ach=ach)
 
 
 # --------------------------------------------------------------------------
@@ -496,6 +599,15 @@ def figure_rows(v: Verdict) -> list:
                      "shall not exceed": show(k, v.allocated[k]) if math.isfinite(v.allocated[k])
                      else "not limited",
                      "status": v.status[k], "note": note})
+    for k in INITIAL_KEYS:
+        a = v.achieved
+        rows.append({"requirement": label(k),
+                     "figure": show(k, a.values[k]) if a else NOT_PUBLISHED,
+                     "shall not exceed": show(k, v.allocated[k]),
+                     "status": v.status[k],
+                     "note": ("typed" if a and k in a.typed else
+                              f"the aided solution at the loss: k·σ, σ = {show(k, a.sigma[k])}" if a
+                              else "no aided phase declared: a perfect state at the loss")})
     return rows
 
 
@@ -534,7 +646,13 @@ def as_json(v: Verdict) -> dict:
                         "statistic": v.judged[k].statistic or None,
                         "used": v.judged[k].used, "note": v.judged[k].why or None,
                         "allocated": v.allocated[k] if math.isfinite(v.allocated[k]) else None,
-                        "status": v.status[k]} for k in ALL_KEYS}}
+                        "status": v.status[k]} for k in ALL_KEYS},
+        "achieved": ({k: {"si_unit": spec.SI_UNIT[k], "value": v.achieved.values[k],
+                          "sigma": v.achieved.sigma.get(k), "k": v.achieved.k,
+                          "typed": k in v.achieved.typed,
+                          "allocated": v.allocated[k], "status": v.status[k]}
+                      for k in INITIAL_KEYS + BIAS_ROWS if k in v.achieved.values}
+                     if v.achieved else None)}
 
 
 def plot(v: Verdict):
@@ -544,13 +662,14 @@ def plot(v: Verdict):
     p = v.p
     n = len(v.scenarios)
     # one colour per contributor on every panel (no grey: the total is black)
-    colours = dict(zip(ALL_KEYS, [c for i, c in enumerate(plt.get_cmap("tab10").colors) if i != 7]
-                       + ["navy"]))
+    colours = dict(zip(ALL_KEYS + INITIAL_KEYS,
+                       [c for i, c in enumerate(plt.get_cmap("tab10").colors) if i != 7]
+                       + ["navy", "darkgoldenrod", "teal", "indigo"]))
     fig, axes = plt.subplots(1, n, figsize=(7.2 if n == 1 else 9.6, 3.6), squeeze=False)
     for ax, s in zip(axes.flat, v.scenarios):
         t, D, R, parts = s.joint.series
         t = np.asarray(t) / 60
-        for k in ALL_KEYS:
+        for k in ALL_KEYS + INITIAL_KEYS:
             c = np.asarray(parts[k])
             if c.size and c.max() > 0.01 * max(s.joint.peak, 1e-300):
                 ax.plot(t, c / 1e3, lw=0.9, color=colours[k], label=label(k))
@@ -598,6 +717,7 @@ def matrix(verdicts: dict) -> "pd.DataFrame":
     """Requirement × product: each figure met, not met, not published or not comparable
     against its allocated limit, and the unit verdict in the last row (``unit``)."""
     import pandas as pd
-    data = {name: {**{k: v.status[k] for k in ALL_KEYS}, "unit": unit_word(v)}
+    keys = list(ALL_KEYS + INITIAL_KEYS)
+    data = {name: {**{k: v.status[k] for k in keys}, "unit": unit_word(v)}
             for name, v in verdicts.items()}
-    return pd.DataFrame(data).loc[list(ALL_KEYS) + ["unit"]]
+    return pd.DataFrame(data).loc[keys + ["unit"]]

@@ -329,6 +329,17 @@ def json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
     return out
 
 
+def initial_json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
+    """Per initial-error row: the strapdown peak/δr of the row alone at its single-error
+    bound on its governing flight (:func:`initial_check`), and ``verified`` (≤ 1)."""
+    from ..specification import initial_errors as IE
+    out = {}
+    for key in IE.ROW_KEYS:
+        c = initial_check(key, p, p.horizon, dt)
+        out[key] = {"simulated_peak_ratio": c.ratio, "verified": bool(c.ratio <= 1.0)}
+    return out
+
+
 def joint_json(p: Parameters, dt: float = DEFAULT_DT) -> dict:
     """The CLI JSON's ``budget.simulated``: the unit at its allocated limits, every
     deterministic error at once with the worst joint signs, on the joint
@@ -392,6 +403,46 @@ def _row_runs(flight, p: Parameters, dt: float, key: str) -> np.ndarray:
                          for ax in sd.axes_for(kind)])
 
 
+#: the reference magnitudes of the initial-error runs (small: the linear regime);
+#: the runs are scaled from them as the sensor rows' are
+INITIAL_REFERENCE = {"initial.heading": np.radians(0.1), "initial.velocity": 0.1}
+
+
+def _initial_kwargs(key: str, axis: int, value: float) -> dict:
+    """pyins' start with the error of one axis of an initial-error row: the heading
+    error, or the velocity error along N1 (north: the flights start north) or E1."""
+    if key == "initial.heading":
+        return {"initial_heading_error": value}
+    return {"initial_velocity_error": (value, 0.0) if axis == 0 else (0.0, value)}
+
+
+@lru_cache(maxsize=256)
+def _initial_runs(flight, p: Parameters, dt: float, key: str) -> np.ndarray:
+    """Every axis of an initial-error row alone on ``flight`` at its reference
+    magnitude, one strapdown run each (an ideal IMU started with the error): (n, T, 2)."""
+    from ..simulation import strapdown as sd
+    from ..specification import initial_errors as IE
+    traj, ts = _flight_trajectory(flight, p, dt)
+    m = INITIAL_REFERENCE[key]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return np.stack([sd.simulate_errors(traj, [], **_initial_kwargs(key, a, m)).values
+                         for a in range(len(IE.AXES[key]))])
+
+
+def _initial_start(signed: list) -> dict:
+    """simulate_errors' keywords for the initial errors ``signed`` ((key, axis, value))."""
+    out, vel = {}, [0.0, 0.0]
+    for key, axis, v in signed:
+        if key == "initial.heading":
+            out["initial_heading_error"] = v
+        else:
+            vel[axis] = v
+    if any(vel):
+        out["initial_velocity_error"] = tuple(vel)
+    return out
+
+
 @dataclass
 class FlightCheck:
     flight: object               # envelope.Flight
@@ -441,14 +492,20 @@ def _joint(flight, p: Parameters, h: str, dt: float) -> JointRun:
     from ..simulation import strapdown as sd
     from ..specification import budget
     from ..specification import envelope as E
+    from ..specification import initial_errors as IE
     traj, ts = _flight_trajectory(flight, p, dt)
     runs = _component_runs(flight, p, dt)
     mask = _windows(traj, ts, p)[h][1]
     t = traj.time[mask]
     comps = [(key, ax) for key in ROW_KEYS for ax in sd.axes_for(budget.KIND[key][1])]
+    init = [(key, a) for key in IE.ROW_KEYS for a in range(len(IE.AXES[key]))]
     mags = budget.bounds(p, horizon=h)
-    mags = {k: (mags[k] if np.isfinite(mags[k]) else 0.0) for k in ROW_KEYS}
-    C = np.concatenate([runs[k] * (mags[k] / _reference_magnitude(k, p)) for k in ROW_KEYS])
+    mags = {k: (mags[k] if np.isfinite(mags[k]) else 0.0) for k in budget.KEYS}
+    # the unit's errors, and the outage started with the errors left at the loss at
+    # their allocated values (each axis one strapdown run, scaled)
+    C = np.concatenate([runs[k] * (mags[k] / _reference_magnitude(k, p)) for k in ROW_KEYS]
+                       + [_initial_runs(flight, p, dt, k) * (mags[k] / INITIAL_REFERENCE[k])
+                          for k in IE.ROW_KEYS])
     drift = slice(0, runs["gyro.drift"].shape[0])
     if h == "worst":                  # the paper's reading: the drift is taken at t_out
         C[drift] = budget._held(C[drift], traj.time, p.outage)
@@ -458,6 +515,7 @@ def _joint(flight, p: Parameters, h: str, dt: float) -> JointRun:
     j = int(np.argmax(g + ksig))
     signs = s[:, j]
     inj = [(budget.KIND[k][0], budget.KIND[k][1], ax, si * mags[k]) for (k, ax), si in zip(comps, signs)]
+    start = _initial_start([(k, a, si * mags[k]) for (k, a), si in zip(init, signs[len(comps):])])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         if h == "worst":
@@ -469,11 +527,11 @@ def _joint(flight, p: Parameters, h: str, dt: float) -> JointRun:
             inc = _drift_increments(traj.time, p.outage,
                                     [c for c, (k, _) in zip(inj, comps) if k == "gyro.drift"])
             rest = [c for c, (k, _) in zip(inj, comps) if k != "gyro.drift"]
-            A = sd.simulate_errors(traj, rest, extra=(inc, None)).values
+            A = sd.simulate_errors(traj, rest, extra=(inc, None), **start).values
             D = sd.simulate_errors(traj, [], extra=(inc, None)).values
             A = A - D + budget._held(D, traj.time, p.outage)
         else:
-            A = sd.simulate_errors(traj, inj).values
+            A = sd.simulate_errors(traj, inj, **start).values
     d = np.hypot(*A[mask].T)
     total = (d + ksig) / p.delta_r
     k = int(np.argmax(total))
@@ -581,6 +639,36 @@ def _governing_disk(key: str, p: Parameters, h: str, dt: float) -> GoverningChec
     ratio = float(np.max(np.hypot(*comb[mask].T)) / p.delta_r)
     return GoverningCheck(key, h, rb.governing, rb.bound, ratio, sup * scale / p.delta_r,
                           rb.peak_per_unit * rb.bound / p.delta_r)
+
+
+def initial_check(key: str, p: Parameters, horizon: str | None = None,
+                  dt: float = DEFAULT_DT) -> GoverningCheck:
+    """An initial-error row at its single-error bound on its governing flight, every
+    axis at once with the worst signs, in pyins' strapdown integrator (cached)."""
+    from ..specification import envelope as E
+    return _initial_disk(key, E.without_unread(p), horizon or p.horizon, float(dt))
+
+
+@disk_cache
+def _initial_disk(key: str, p: Parameters, h: str, dt: float) -> GoverningCheck:
+    from ..common import progress
+    from ..simulation import strapdown as sd
+    from ..specification import initial_errors as IE
+    progress.show(f"strapdown verification: {key} on its governing flight ({h} reading)")
+    ib = IE.envelope_bounds(p)[(key, h)]
+    traj, ts = _flight_trajectory(ib.governing, p, dt)
+    runs = _initial_runs(ib.governing, p, dt, key)
+    mask = _windows(traj, ts, p)[h][1]
+    from ..specification import envelope as E
+    sup, signs, _ = E._peaks(runs, {"m": mask})["m"]
+    start = _initial_start([(key, a, s * ib.bound) for a, s in enumerate(signs)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        comb = sd.simulate_errors(traj, [], **start).values
+    ratio = float(np.max(np.hypot(*comb[mask].T)) / p.delta_r)
+    return GoverningCheck(key, h, ib.governing, ib.bound, ratio,
+                          sup * ib.bound / INITIAL_REFERENCE[key] / p.delta_r,
+                          ib.peak_per_unit * ib.bound / p.delta_r)
 
 
 def verify_envelope(p: Parameters, dt: float = DEFAULT_DT, allocated: bool = True) -> list:

@@ -31,8 +31,11 @@ def compute(p: Parameters) -> dict:
         rows[key].update(more)
     bud = budget.json_section(p)
     bud["simulated"] = checks.joint_json(p)
+    for key, more in checks.initial_json_extra(p).items():
+        bud["initial"][key].update(more)
     failed = [f"{k} alone at its single-error bound reaches {v['simulated_peak_ratio']:.3f} δr "
-              "on its governing flight" for k, v in rows.items() if not v["verified"]]
+              "on its governing flight" for k, v in list(rows.items()) + list(bud["initial"].items())
+              if not v["verified"]]
     if not bud["simulated"]["verified"]:
         failed.append(f"every error at once at its limit reaches {bud['simulated']['peak_ratio']:.3f} δr "
                       f"({bud['simulated']['flight']})")
