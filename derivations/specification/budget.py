@@ -871,7 +871,7 @@ def plot_sensitivity(p: Parameters, field: str, values, xscale: float, xlabel: s
         ax.axvline(getattr(p, field) / xscale, color="grey", ls="--", lw=1)
         sensor, error = spec.LABEL[k]
         ax.set_title(f"{sensor} {error}", fontsize=9)
-        ax.set_ylabel(spec.in_unit(k, 1.0)[1])
+        ax.set_ylabel(f"bound [{spec.in_unit(k, 1.0)[1]}]")     # e.g. bound [″], not a lone ″
         ax.set_yscale("log")
         ax.grid(True, which="both", alpha=0.3)
     for ax in axes[1]:
