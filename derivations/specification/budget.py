@@ -114,6 +114,22 @@ MAX_ROUNDS = 60
 # the exact worst direction: the support function of a sum of ± vectors
 # --------------------------------------------------------------------------
 
+def _first_arc(C: np.ndarray):
+    """The order in which the directions cross the normals of the vectors ``C``
+    (n, T, 2), and the signs sₐ = sign(Cₐ·u) on the first arc: ``(order (n, T),
+    s0 (n, T))`` (a zero sign counts as +1)."""
+    # the normals' angles, folded into [0, π), in the order the directions cross them
+    breaks = np.mod(np.arctan2(C[..., 1], C[..., 0]) + 0.5 * math.pi, math.pi)
+    order = np.argsort(breaks, axis=0)
+    b = np.take_along_axis(breaks, order, axis=0)
+    # the first arc: from the last normal (one half turn back) to the first
+    mid = 0.5 * (b[-1] - math.pi + b[0])
+    u0 = np.stack([np.cos(mid), np.sin(mid)], axis=-1)                     # (T, 2)
+    s0 = np.sign(np.einsum("atc,tc->at", C, u0))
+    s0[s0 == 0] = 1.0
+    return order, s0
+
+
 def support(C: np.ndarray):
     """max over unit u of Σₐ |Cₐ(t)·u|, exactly, at every time.
 
@@ -129,15 +145,7 @@ def support(C: np.ndarray):
     """
     C = np.asarray(C, dtype=float)
     n, T, _ = C.shape
-    # the normals' angles, folded into [0, π), in the order the directions cross them
-    breaks = np.mod(np.arctan2(C[..., 1], C[..., 0]) + 0.5 * math.pi, math.pi)
-    order = np.argsort(breaks, axis=0)
-    b = np.take_along_axis(breaks, order, axis=0)
-    # the first arc: from the last normal (one half turn back) to the first
-    mid = 0.5 * (b[-1] - math.pi + b[0])
-    u0 = np.stack([np.cos(mid), np.sin(mid)], axis=-1)                     # (T, 2)
-    s0 = np.sign(np.einsum("atc,tc->at", C, u0))
-    s0[s0 == 0] = 1.0
+    order, s0 = _first_arc(C)
     Cs = np.take_along_axis(C, order[..., None], axis=0)                  # axes in crossing order
     ss = np.take_along_axis(s0, order, axis=0)
     steps = -2.0 * ss[..., None] * Cs                                     # crossing flips that axis
@@ -166,22 +174,19 @@ class SortedSupport:
     vectors are the same for every scaling: they are computed once here, and each
     :meth:`value` call does only the scaled sums (a multiply, one einsum, one
     cumulative sum). :meth:`value` equals ``support(C * x[:, None, None])``
-    (value and direction u) for every x ≥ 0, and to the last bit when every
-    xₐ > 0 (tested on the book's flights): an axis scaled to zero moves the
-    first arc of :func:`support`, which then sums the same vectors in another
-    order (a difference of an ulp), so :class:`Batch` hands such a scaling to
-    :func:`support` itself.
+    (value and direction u) for every x ≥ 0, to rounding (tested on the book's
+    flights: equal to the last bit in all but about one column in 10⁵, and
+    there within 2e-16 relative). Where it is not bit-equal, the normals of
+    two axes lie within an ulp of each other, and scaling an axis moves its
+    normal's computed angle by an ulp, so :func:`support` crosses the two in
+    the other order and sums the same vectors in another order. An axis scaled
+    to zero moves the first arc itself, so :class:`Batch` hands such a scaling
+    (the first cuts) to :func:`support`.
     """
 
     def __init__(self, C: np.ndarray):
         C = np.asarray(C, dtype=float)
-        breaks = np.mod(np.arctan2(C[..., 1], C[..., 0]) + 0.5 * math.pi, math.pi)
-        order = np.argsort(breaks, axis=0)
-        b = np.take_along_axis(breaks, order, axis=0)
-        mid = 0.5 * (b[-1] - math.pi + b[0])
-        u0 = np.stack([np.cos(mid), np.sin(mid)], axis=-1)
-        s0 = np.sign(np.einsum("atc,tc->at", C, u0))
-        s0[s0 == 0] = 1.0
+        order, s0 = _first_arc(C)
         self.C = C
         self.order = order.astype(np.int16)                                   # (n, T)
         self.s0 = s0.astype(np.int8)                                          # (n, T)
