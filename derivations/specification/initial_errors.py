@@ -188,7 +188,39 @@ EARTH = {"initial.heading": True, "initial.velocity": True}
 
 def rows(flight: Flight, p: Parameters, dt: float = DT) -> dict:
     """``{key: (n_axes, T, 2)}``: the rows' responses per unit error in the budget's
-    model (:data:`EARTH`), on the envelope's grid."""
+    model (:data:`EARTH`), on the envelope's grid.
+
+    The Earth-rate model steps a matrix exponential along the flight (about 0.15 s
+    a flight here), and the single-error bounds, the joint allocation and every
+    verdict each ask it of all the envelope's flights: the responses of
+    :func:`envelope.flights` are computed once per parameter set and kept in the
+    process and on disk (the derivation cache), keyed by what they depend on (the
+    envelope's fields, not δr or the margin); any other flight (a refinement's) is
+    kept in the process. The arrays are shared: read them, do not write them.
+    """
+    import dataclasses
+
+    from . import envelope as E
+    unit = dataclasses.replace(E.without_unread(p), delta_r=1.0, margin=0.0, source="")
+    bundle = _envelope_rows(unit, float(dt))
+    if flight in bundle:
+        return bundle[flight]
+    return _rows(flight, unit, float(dt))
+
+
+@lru_cache(maxsize=4)
+def _envelope_rows(p: Parameters, dt: float) -> dict:
+    return _envelope_rows_disk(p, dt)
+
+
+@disk_cache
+def _envelope_rows_disk(p: Parameters, dt: float) -> dict:
+    from . import envelope as E
+    return {f: _rows(f, p, dt) for f in E.flights(p)}
+
+
+@lru_cache(maxsize=2048)
+def _rows(flight: Flight, p: Parameters, dt: float) -> dict:
     out, cache = {}, {}
     for key in ROW_KEYS:
         earth = EARTH[key]
