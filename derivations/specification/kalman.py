@@ -33,7 +33,7 @@ __all__ = ["predict", "update", "discretise", "OneChannel", "one_channel", "aide
 
 
 def predict(x, P, Phi, Q):
-    """The prediction over one step: x⁻ = Φx, P⁻ = ΦPΦᵀ + Q."""
+    """The prediction over one step: x⁻ = Φx, P⁻ = ΦPΦ^T + Q (^T: the transpose)."""
     return Phi @ x, Phi @ P @ Phi.T + Q
 
 
@@ -44,7 +44,7 @@ def update(x, P, z, H, R):
     positive whatever the rounding of K.
     """
     S = H @ P @ H.T + R                     # the innovation's covariance
-    K = np.linalg.solve(S, H @ P).T         # K = P Hᵀ S⁻¹ (S and P symmetric)
+    K = np.linalg.solve(S, H @ P).T         # K = P H^T S⁻¹ (S and P symmetric)
     x = x + K @ (z - H @ x)
     A = np.eye(len(x)) - K @ H
     P = A @ P @ A.T + K @ R @ K.T
