@@ -130,6 +130,19 @@ def _first_arc(C: np.ndarray):
     return order, s0
 
 
+def _best_arc(V: np.ndarray):
+    """The longest of the arcs' sums ``V`` (n, T, 2) at every time: ``(value (T,),
+    its direction u (T, 2), the arc's index k (T,))``; u = (1, 0) where it is zero."""
+    norm = np.hypot(V[..., 0], V[..., 1])
+    k = np.argmax(norm, axis=0)
+    idx = np.arange(V.shape[1])
+    value = norm[k, idx]
+    v = V[k, idx]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(value[:, None] > 0, v / value[:, None], np.array([1.0, 0.0]))
+    return value, u, k
+
+
 def support(C: np.ndarray):
     """max over unit u of Σₐ |Cₐ(t)·u|, exactly, at every time.
 
@@ -151,13 +164,7 @@ def support(C: np.ndarray):
     steps = -2.0 * ss[..., None] * Cs                                     # crossing flips that axis
     V = np.einsum("at,atc->tc", s0, C)[None] + np.concatenate(
         [np.zeros((1, T, 2)), np.cumsum(steps, axis=0)[:-1]], axis=0)     # (n, T, 2)
-    norm = np.hypot(V[..., 0], V[..., 1])
-    k = np.argmax(norm, axis=0)
-    idx = np.arange(T)
-    value = norm[k, idx]
-    v = V[k, idx]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(value[:, None] > 0, v / value[:, None], np.array([1.0, 0.0]))
+    value, u, k = _best_arc(V)
     # the signs of the winning arc: s0 with the first k axes (in crossing order) flipped
     flipped = np.arange(n)[:, None] < k[None, :]                          # (n, T), crossing order
     sorted_signs = np.where(flipped, -ss, ss)
@@ -200,13 +207,7 @@ class SortedSupport:
         V = np.einsum("at,atc->tc", self.s0, self.C * x[:, None, None])[None] + np.concatenate(
             [np.zeros((1, T, 2)), np.cumsum(self.steps * x[self.order][..., None], axis=0)[:-1]],
             axis=0)                                                             # (n, T, 2)
-        norm = np.hypot(V[..., 0], V[..., 1])
-        k = np.argmax(norm, axis=0)
-        idx = np.arange(T)
-        value = norm[k, idx]
-        v = V[k, idx]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            u = np.where(value[:, None] > 0, v / value[:, None], np.array([1.0, 0.0]))
+        value, u, _ = _best_arc(V)
         return value, u
 
 
