@@ -106,3 +106,18 @@ def test_the_position_error_is_never_written_delta_r(nb):
     hits = [m.group() for m in ERROR_AS_DR.finditer(text)
             if "paper writes" not in text[max(0, m.start() - 80):m.start()]]
     assert not hits, f"{nb}: {hits[:5]}"
+
+
+#: a display equation ``$$ ... $$``
+DISPLAY = re.compile(r"\$\$(.+?)\$\$", re.S)
+
+
+@pytest.mark.parametrize("nb", sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb")))
+def test_a_tagged_display_breaks_its_lines_with_cr(nb):
+    # Sphinx wraps a display holding a line break \\ in a split environment,
+    # where MathJax refuses \tag ("\tag not allowed in split environment"):
+    # a tagged equation on several lines separates them with \cr (as chapter 04)
+    cells = nbformat.read(ROOT / "notebooks" / f"{nb}.ipynb", as_version=4).cells
+    bad = [m.group(1)[:60] for c in cells if c.cell_type == "markdown"
+           for m in DISPLAY.finditer(c.source) if r"\tag" in m.group(1) and "\\\\" in m.group(1)]
+    assert not bad, f"{nb}: {bad}"

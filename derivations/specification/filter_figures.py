@@ -34,9 +34,11 @@ as its residual, each at k·σ (k of the probability reading, as the random rows
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 from .aided import IMUModel, SensorModel
 from .params import Parameters
+from ..common.cache import disk_cache
 
 #: the turn-on kinds, the in-run kind, the white-noise kinds (products.KINDS' spellings)
 TURN_ON = ("bias, 1 sigma", "bias repeatability, turn-on to turn-on", "initial tolerance")
@@ -64,8 +66,13 @@ class Conversion:
     rule: str
 
 
+@lru_cache(maxsize=None)
+@disk_cache
 def gauss_markov_factors() -> dict:
-    """c (IEEE floor factor), p and x* (the Gauss–Markov peak), σ/B = c/p."""
+    """c (IEEE floor factor), p and x* (the Gauss–Markov peak), σ/B = c/p.
+
+    Derived by SymPy once per package version and kept in the derivation
+    cache: a warm command-line call derives nothing."""
     from ..theory import allan as A
     c = float(A.bias_instability_factor())
     x_star, peak = A.gauss_markov_peak()
