@@ -106,7 +106,9 @@ aided:
   bank: "30 deg"
   turn_interval: "3 min"
   # where GNSS may be lost: "straight" (in straight flight after the last turn)
-  # or "turn" (anywhere in the last turn; the worst point is taken)
+  # or "turn" (anywhere in the last turn; the worst point is taken). With
+  # "turn" the envelope also holds the outages that start in that turn, at its
+  # bank, levelled by the filter in the turn's specific force
   loss: turn
   # what the navigator knows when aiding starts (1 sigma)
   initial_heading_accuracy: "0.5 deg"

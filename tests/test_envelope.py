@@ -6,6 +6,7 @@ reproduce the SymPy-derived single-manoeuvre rows; turn angle, bank, speeds
 and dV must move the bounds the way the theory says; bad envelope fields
 must be rejected with one line naming the field.
 """
+import dataclasses
 import math
 from pathlib import Path
 
@@ -17,6 +18,10 @@ from derivations.specification import params, spec
 
 ROOT = Path(__file__).resolve().parent.parent
 P = params.load(ROOT / "parameters.yml")
+#: the loss of GNSS in straight flight: the envelope's own manoeuvres govern every
+#: row (with the loss in a turn, the aided turn governs the accelerometer scale
+#: factor, whatever the envelope's turn angle or speed change; tests/test_loss_in_turn.py)
+PS = dataclasses.replace(P, aided=P.aided.with_overrides(loss="straight"))
 #: the paper's single manoeuvre: one 180° turn at 200 m/s, no speed change
 SINGLE = P.with_overrides(speed=200.0, speed_min=200.0)
 
@@ -80,7 +85,8 @@ def test_published_bound_carries_the_stated_margin():
 def test_envelope_contains_the_required_families():
     fams = {f.family for f in E.flights(P)}
     assert {"straight", "single turn", "S-turn", "turn + speed change",
-            "speed change + turn"} <= fams
+            "speed change + turn", "loss in a turn", "loss in a turn, then turn",
+            "loss in a turn, then speed change"} <= fams
     angles = {round(abs(m.angle), 9) for f in E.flights(P) for m in f.manoeuvres if m.kind == "turn"}
     assert round(abs(P.turn_angle), 9) in angles and min(angles) < abs(P.turn_angle) / 2
 
@@ -93,7 +99,7 @@ def test_s_turn_tightens_the_gyro_scale_factor_bound():
 def test_turn_angle_changes_the_bounds():
     # one turn per outage: a 90° largest turn changes the velocity and rotates
     # the levelled errors along a chord √2 instead of 2
-    one = P.with_overrides(turns=1, horizon="worst")       # at the Schuler peak: the chord's full amplitude
+    one = PS.with_overrides(turns=1, horizon="worst")      # at the Schuler peak: the chord's full amplitude
     small = one.with_overrides(turn_angle="90 deg")
     for key in ("gyro.scale_factor", "accel.bias", "accel.scale_factor"):
         assert spec.bound(key, small) > spec.bound(key, one) * 1.05, key
@@ -112,10 +118,10 @@ def test_bank_changes_the_gyro_scale_factor_bound():
 
 
 def test_speed_and_dv_change_the_accelerometer_scale_factor_bound():
-    slow = P.with_overrides(speed="300 m/s", delta_v="100 m/s")
-    assert spec.bound("accel.scale_factor", slow) > spec.bound("accel.scale_factor", P) * 1.2
-    no_speed_change = P.with_overrides(speed_changes=0)
-    assert spec.bound("accel.scale_factor", no_speed_change) > spec.bound("accel.scale_factor", P)
+    slow = PS.with_overrides(speed="300 m/s", delta_v="100 m/s")
+    assert spec.bound("accel.scale_factor", slow) > spec.bound("accel.scale_factor", PS) * 1.2
+    no_speed_change = PS.with_overrides(speed_changes=0)
+    assert spec.bound("accel.scale_factor", no_speed_change) > spec.bound("accel.scale_factor", PS)
 
 
 def test_full_turn_is_handled():

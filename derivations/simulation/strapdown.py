@@ -60,6 +60,7 @@ from . import trajectories as tr
 
 __all__ = [
     "PAPER_AXIS", "paper_to_pyins_pair", "pyins_to_paper", "axes_for", "levelled_rph",
+    "levelled_in_turn_rph", "level_specific_force",
     "ideal_imu", "simulate_errors", "simulate_error", "WorstCase",
     "worst_case_peak", "window_for", "paper_bounds", "ROWS", "row_trajectory",
     "verify_row", "DEG_PER_H", "ARCSEC",
@@ -178,6 +179,42 @@ def levelled_rph(rph_deg, f_true_b, f_meas_b):
     return transform.mat_to_rph(R @ C)
 
 
+def levelled_in_turn_rph(rph_deg, f_true_b, f_meas_b, iterations: int = 6):
+    """Roll/pitch after the aided filter's levelling in a coordinated turn.
+
+    The velocity fixes drive the tilt until the *horizontal* specific force the
+    navigator computes equals the true one: C' = R·C, R a rotation about a
+    horizontal axis, with (C'·f_meas)_h = (C·f_true)_h. In straight level flight
+    this is :func:`levelled_rph` (the true specific force is vertical); in a turn
+    it is not: a scale-factor error along f changes its length, not its
+    direction, and its horizontal part δk·(C·f)_h is what the tilt balances.
+    Solved by Newton steps of the linearised condition (θ × u)_h = Δ_h, six steps
+    reach rounding. Returns rph [deg] of C'.
+    """
+    C = transform.mat_from_rph(rph_deg)
+    u_true = C @ np.asarray(f_true_b, dtype=float)
+    theta = np.zeros(3)
+    for _ in range(iterations):
+        R = Rotation.from_rotvec(theta).as_matrix()
+        u = R @ C @ np.asarray(f_meas_b, dtype=float)
+        d = u_true[:2] - u[:2]
+        # (θ × u)_N = θ_E·u_D, (θ × u)_E = −θ_N·u_D (θ horizontal, NED)
+        theta = theta + np.array([-d[1] / u[2], d[0] / u[2], 0.0])
+    return transform.mat_to_rph(Rotation.from_rotvec(theta).as_matrix() @ C)
+
+
+def level_specific_force(rph_deg, g0: float) -> np.ndarray:
+    """NED specific force [m/s²] of level flight at the attitude ``rph_deg``
+    [deg]: (0, 0, −g0) wings level; in a coordinated turn at roll φ and heading
+    ψ, the centripetal acceleration g0·tan φ·(−sin ψ, cos ψ) is added (a right
+    turn, φ > 0, accelerates to the right of the velocity)."""
+    roll, heading = np.deg2rad(rph_deg[0]), np.deg2rad(rph_deg[2])
+    if roll == 0.0:
+        return np.array([0.0, 0.0, -g0])
+    a = g0 * np.tan(roll)
+    return np.array([-a * np.sin(heading), a * np.cos(heading), -g0])
+
+
 def _run(trajectory, gyro_params, accel_params, level_at_start, sensor_type,
          initial_velocity_error=None, initial_heading_error=None, extra=None):
     traj, imu = ideal_imu(trajectory, sensor_type)
@@ -191,12 +228,16 @@ def _run(trajectory, gyro_params, accel_params, level_at_start, sensor_type,
         # levelling is done in straight, unaccelerated level flight before the
         # outage (even when a manoeuvre starts at t = 0): the true specific
         # force is gravity's reaction at the initial attitude, and the
-        # accelerometers read it through their error model x_out = T·x + b
+        # accelerometers read it through their error model x_out = T·x + b.
+        # A flight that starts banked is a loss of GNSS in a coordinated turn:
+        # the aided solution was levelled in the turn, whose specific force adds
+        # the centripetal acceleration g·tan φ towards the turn's side
         rph0 = pva[RPH_COLS].values.astype(float)
         g0 = float(earth.gravity(pva["lat"], pva["alt"]))
-        f_true = transform.mat_from_rph(rph0).T @ np.array([0.0, 0.0, -g0])
+        f_true = transform.mat_from_rph(rph0).T @ level_specific_force(rph0, g0)
         f_meas = accel_params.transform @ f_true + accel_params.bias
-        pva[RPH_COLS] = levelled_rph(rph0, f_true, f_meas)
+        level = levelled_rph if rph0[0] == 0.0 else levelled_in_turn_rph
+        pva[RPH_COLS] = level(rph0, f_true, f_meas)
     if initial_velocity_error is not None:
         pva["VN"] += initial_velocity_error[0]
         pva["VE"] += initial_velocity_error[1]

@@ -155,7 +155,7 @@ def turn_ramps(bank: float, roll_rate: float, speed: float, g: float) -> float:
 
 
 def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
-         g: float) -> Segment:
+         g: float, in_progress: bool = False) -> Segment:
     """Coordinated level heading turn.
 
     Roll goes linearly from 0 to ±``bank`` at ``roll_rate`` (roll-in), is held,
@@ -163,6 +163,11 @@ def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
     segment ψ̇ = g·tan(φ)/V (so heading keeps changing during roll-in/out),
     and the held-bank duration is chosen so that the total heading change is
     exactly ``delta_psi``.
+
+    ``in_progress``: the turn is already at ±``bank`` at τ = 0 (its roll-in was
+    flown before the segment: the loss of GNSS in a turn); the segment holds the
+    bank and rolls out, and ``delta_psi`` is the heading change still to come
+    (at least one ramp's).
 
     Parameters
     ----------
@@ -186,10 +191,14 @@ def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
     k = g / (speed * roll_rate)
     dpsi_roll = k * (-np.log(np.cos(bank)))          # heading change of one ramp
     turn_rate = g * np.tan(bank) / speed
-    t_hold = (abs(delta_psi) - 2 * dpsi_roll) / turn_rate
+    ramps = 1 if in_progress else 2
+    t_hold = (abs(delta_psi) - ramps * dpsi_roll) / turn_rate
     if t_hold < 0:
         raise ValueError("turn angle too small for this bank / roll rate; "
                          "reduce the bank angle")
+    if in_progress:
+        return _turn_in_progress(delta_psi, sgn, bank, roll_rate, k, dpsi_roll, turn_rate,
+                                 t_roll, t_hold)
     duration = 2 * t_roll + t_hold
 
     def profile(tau, V0, psi0):
@@ -211,6 +220,31 @@ def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
     return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi),
                    f"turn {np.rad2deg(delta_psi):g} deg at bank "
                    f"{np.rad2deg(bank):g} deg, roll rate "
+                   f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)",
+                   is_manoeuvre=True)
+
+
+def _turn_in_progress(delta_psi, sgn, bank, roll_rate, k, dpsi_roll, turn_rate, t_roll, t_hold):
+    """The rest of a coordinated turn from its held bank: hold, then roll out
+    (:func:`turn` with ``in_progress``; the same ramp and turn rate)."""
+    duration = t_hold + t_roll
+
+    def profile(tau, V0, psi0):
+        tau = np.asarray(tau, dtype=float)
+        roll = np.empty_like(tau)
+        dpsi = np.empty_like(tau)
+        b = tau <= t_hold
+        c = ~b
+        roll[b] = bank
+        dpsi[b] = turn_rate * tau[b]
+        s = np.clip(duration - tau[c], 0.0, t_roll)   # time left to wings level
+        roll[c] = roll_rate * s
+        dpsi[c] = abs(delta_psi) - k * (-np.log(np.cos(roll[c])))
+        return np.full_like(tau, V0), psi0 + sgn * dpsi, sgn * roll
+
+    return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi),
+                   f"the rest of a turn at bank {np.rad2deg(bank):g} deg: "
+                   f"{np.rad2deg(delta_psi):g} deg more, then roll-out at "
                    f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)",
                    is_manoeuvre=True)
 

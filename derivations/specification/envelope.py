@@ -22,7 +22,9 @@ error. Two such channels (along N1 and E1) and the vertical component ψ_U
     F = [−ψ × f]_h + [C_nb·δf_b]_h − [C_nb·δf_b]_h(t = 0)
 
 (the last term is levelling: at the loss of GNSS the tilt balances the
-accelerometer error of straight flight, :mod:`derivations.theory.turn`), and
+accelerometer error of straight flight, :mod:`derivations.theory.turn`; when
+GNSS is lost in a turn, the horizontal error in the turn's specific force, as
+the aided filter's velocity fixes leave it, :func:`loss_in_turn_flights`), and
 
     δr(t) = ∫₀ᵗ h(t − s)·F(s) ds,   h(τ) = sin(ντ)/ν,
 
@@ -52,8 +54,10 @@ largest itself included) in both directions, with and without reversals when
 allowed, the largest bank and the bank of the largest γ + sin 2γ (60°) when
 the envelope reaches it, every initial speed of the range's ends, every dV
 sign allowed, and manoeuvre start times at the beginning, the middle and the
-end of the outage. Grid refinement is tested (the bound changes by less than
-its stated resolution). The bound of a row is
+end of the outage; and, when the parameter file lets GNSS be lost in a turn
+(``aided.loss = turn``), the flights that start in the aided turn at its bank
+(:func:`loss_in_turn_flights`). Grid refinement is tested (the bound changes by
+less than its stated resolution). The bound of a row is
 
     b = (1 − m)·δr / max over flights, signs and t of |δr|(t) per unit b,
 
@@ -138,16 +142,25 @@ ANGLE_STEPS = 8
 @dataclass(frozen=True)
 class Manoeuvre:
     """One manoeuvre: a turn (signed heading change [rad], bank [rad]) or a
-    speed change (signed dV [m/s])."""
+    speed change (signed dV [m/s]).
+
+    ``in_progress``: a turn already at its bank when GNSS is lost (its roll-in
+    flown while aided, :func:`derivations.simulation.trajectories.turn`);
+    ``angle`` is then the heading change still to come. Only a flight's first
+    manoeuvre, at the loss (``start`` 0), is in progress."""
 
     kind: str                 # "turn" | "speed"
     angle: float = 0.0
     bank: float = 0.0
     dv: float = 0.0
+    in_progress: bool = False
 
     def describe(self) -> str:
         if self.kind == "turn":
             side = "right" if self.angle >= 0 else "left"
+            if self.in_progress:
+                return (f"the {side} turn at {math.degrees(self.bank):.0f}° bank in progress at the "
+                        f"loss, {abs(math.degrees(self.angle)):.0f}° more")
             return f"{abs(math.degrees(self.angle)):.0f}° {side} turn at {math.degrees(self.bank):.0f}° bank"
         return f"speed change {self.dv:+.0f} m/s".replace("-", "\u2212")
 
@@ -162,11 +175,19 @@ class Flight:
     start: float = 0.0
 
     @property
+    def in_turn(self) -> bool:
+        """GNSS is lost in a turn: the first manoeuvre is in progress at t = 0."""
+        return bool(self.manoeuvres) and self.manoeuvres[0].in_progress
+
+    @property
     def family(self) -> str:
         kinds = [m.kind for m in self.manoeuvres]
         turns = [m for m in self.manoeuvres if m.kind == "turn"]
         if not kinds:
             return "straight"
+        if self.in_turn:
+            return "loss in a turn" + ("" if len(kinds) == 1 else
+                                       ", then " + ("turn" if kinds[1] == "turn" else "speed change"))
         if kinds == ["turn"]:
             return "single turn"
         if kinds == ["speed"]:
@@ -180,6 +201,8 @@ class Flight:
         if not self.manoeuvres:
             return f"straight level flight at {self.speed:.0f} m/s"
         body = ", then ".join(m.describe() for m in self.manoeuvres)
+        if self.in_turn:
+            return f"{body} (GNSS lost in the turn, speed {self.speed:.0f} m/s)"
         when = "at the loss of GNSS" if self.start == 0 else f"from t = {self.start / 60:.1f} min"
         return f"{body} ({when}, initial speed {self.speed:.0f} m/s)"
 
@@ -191,7 +214,7 @@ def segments(flight: Flight, p: Parameters, g: float):
     V = flight.speed
     for m in flight.manoeuvres:
         if m.kind == "turn":
-            segs.append(tr.turn(m.angle, m.bank, p.roll_rate, V, g))
+            segs.append(tr.turn(m.angle, m.bank, p.roll_rate, V, g, m.in_progress))
         else:
             segs.append(tr.speed_change(m.dv, p.acceleration))
             V += m.dv
@@ -297,6 +320,7 @@ def flights(p: Parameters, timing: bool = True) -> list[Flight]:
                     continue
                 timed.append(Flight(f.manoeuvres, f.speed, round(start, 3)))
         out = out[:1] + timed
+    out += loss_in_turn_flights(p)
     # drop exact duplicates, keep order
     seen, uniq = set(), []
     for f in out:
@@ -304,6 +328,69 @@ def flights(p: Parameters, timing: bool = True) -> list[Flight]:
             seen.add(f)
             uniq.append(f)
     return uniq
+
+
+#: the grid of the heading change still to come when GNSS is lost in a turn:
+#: this many equal steps from one ramp's to the aided turn's less one ramp's
+LOSS_STEPS = 4
+
+
+def loss_turn(p: Parameters):
+    """``(bank, turn angle)`` [rad] of the turn in which GNSS may be lost (the
+    aided pattern's, ``aided.loss = turn``), or None (the loss in straight
+    flight: no ``aided`` section, or ``aided.loss = straight``)."""
+    a = getattr(p, "aided", None)
+    if a is None or a.loss != "turn" or a.flown != "turns":
+        return None
+    return a.bank, abs(a.turn_angle)
+
+
+def _remaining_limits(p: Parameters, bank: float, angle: float) -> tuple[float, float]:
+    """The heading change still to come in a turn in progress at the loss: from
+    its roll-out alone (the loss at the end of the held bank) to the turn less
+    its roll-in (the loss as the bank is reached)."""
+    one = 0.5 * turn_ramps(bank, p, p.speed)
+    return one, angle - one
+
+
+def loss_in_turn_flights(p: Parameters) -> list:
+    """The flights in which GNSS is lost in a turn (:func:`loss_turn`).
+
+    The aircraft is at the aided turn's bank at t = 0 (the filter levelled at
+    that attitude: the tilt balances the accelerometer errors in the turn's
+    specific force, see :func:`_kinematics`) and at the aided speed
+    ``flight.speed``; the rest of the turn, right or left, on a grid of
+    :data:`LOSS_STEPS` steps of the heading change still to come, is flown
+    alone, or followed by one manoeuvre of the envelope: the largest turn the
+    same way or (with reversals) the other way (when the envelope allows two
+    turns: the turn in progress is one of the outage's), or a speed change of
+    each allowed sign. Empty when the loss is in straight flight.
+    """
+    lt = loss_turn(p)
+    if lt is None:
+        return []
+    bank, angle = lt
+    lo, hi = _remaining_limits(p, bank, angle)
+    if hi < lo - 1e-12:
+        return []
+    rest = sorted({lo + (hi - lo) * k / LOSS_STEPS for k in range(LOSS_STEPS + 1)})
+    top = abs(p.turn_angle)
+    out = []
+    for d in (1.0, -1.0):
+        follow = [()]
+        if p.turns >= 2:        # the turn in progress is one of the outage's turns
+            for e in ((1.0, -1.0) if p.reversals else (1.0,)):
+                if _turn_fits(e * d * top, p.bank, p, p.speed):
+                    follow.append((Manoeuvre("turn", angle=e * d * top, bank=p.bank),))
+        if p.speed_changes >= 1:
+            for sgn in _dv_signs(p):
+                dv = sgn * abs(p.delta_v)
+                if p.speed_min - 1e-9 <= p.speed + dv <= p.speed + 1e-9:
+                    follow.append((Manoeuvre("speed", dv=dv),))
+        for x in rest:
+            first = Manoeuvre("turn", angle=d * x, bank=bank, in_progress=True)
+            out += [Flight((first,) + f, p.speed) for f in follow]
+    return out
 
 
 def turn_ramps(bank: float, p: Parameters, V: float) -> float:
@@ -314,7 +401,11 @@ def turn_ramps(bank: float, p: Parameters, V: float) -> float:
     return tr.turn_ramps(bank, p.roll_rate, V, p.gravity)
 
 
-def _turn_fits(angle, bank, p, V):
+def _turn_fits(angle, bank, p, V, in_progress=False):
+    if in_progress:     # the roll-out alone, within the aided turn
+        lt = loss_turn(p)
+        lo, hi = _remaining_limits(p, bank, lt[1] if lt else 0.0)
+        return lo - 1e-12 <= abs(angle) <= hi + 1e-12
     return abs(angle) >= turn_ramps(bank, p, V) - 1e-12
 
 
@@ -382,15 +473,20 @@ def _sample(flight: Flight, p: Parameters, dt: float):
     return tr.sample(_segments(flight, p, dt), flight.speed, dt)
 
 
-def _kinematics(V, hd, roll, hd0, dt: float, p: Parameters, earth: bool = False):
+def _kinematics(V, hd, roll, hd0, dt: float, p: Parameters, earth: bool = False, roll0=0.0):
     """What the error lines read at the midpoint of every step of a sampled flight.
 
     ``V``, ``hd``, ``roll``: speed [m/s], heading and bank [rad] at the samples
-    (last axis; leading axes are flights); ``hd0``: the heading at the loss of
-    GNSS (levelling). Returns ``(C, w_b, f_b, an, ae, C0, f_b0)``: the attitude
-    C_nb (3×3 first, body → level N1, U, E1) at the midpoints, the body rates
-    w_b = C_nbᵀ·(ψ̇ U) + φ̇ X, the specific force f_b = C_nbᵀ·(a_N1, g, a_E1), the
-    level accelerations, and C_nb and f_b of straight level flight on ``hd0``.
+    (last axis; leading axes are flights); ``hd0``, ``roll0``: the heading and
+    the bank at the loss of GNSS (levelling). Returns ``(C, w_b, f_b, an, ae,
+    C0, f_b0)``: the attitude C_nb (3×3 first, body → level N1, U, E1) at the
+    midpoints, the body rates w_b = C_nbᵀ·(ψ̇ U) + φ̇ X, the specific force
+    f_b = C_nbᵀ·(a_N1, g, a_E1), the level accelerations, and C_nb and f_b of the
+    flight at the loss, where the aided solution was levelled: straight level
+    flight on ``hd0`` (``roll0`` = 0), or the coordinated turn at bank ``roll0``
+    (a loss in a turn: the centripetal acceleration g·tan φ₀ to the turn's side,
+    (−sin ψ₀, cos ψ₀)·g·tan φ₀ in (N1, E1); the tilt the filter leaves balances
+    the accelerometer errors in that specific force).
     """
     g, R = p.gravity, p.radius
     # midpoint attitude and the body-rate increments of each step
@@ -415,9 +511,11 @@ def _kinematics(V, hd, roll, hd0, dt: float, p: Parameters, earth: bool = False)
     f_b = np.einsum("ji...,j...->i...", C, f_n)               # C_nbᵀ·f_n
     # levelling: straight level flight on the initial heading, before anything
     hd0 = np.asarray(hd0, dtype=float)[..., None]
-    C0 = _matrix(LM.c_nb(hd0, np.zeros_like(hd0)), np.shape(hd0))
-    f_b0 = np.einsum("ji...,j...->i...", C0, np.stack([np.zeros_like(hd0), np.full_like(hd0, g),
-                                                       np.zeros_like(hd0)]))
+    roll0 = np.broadcast_to(np.asarray(roll0, dtype=float)[..., None], np.shape(hd0))
+    C0 = _matrix(LM.c_nb(hd0, roll0), np.shape(hd0))
+    a0 = g * np.tan(roll0)
+    f_b0 = np.einsum("ji...,j...->i...", C0, np.stack([-a0 * np.sin(hd0), np.full_like(hd0, g),
+                                                       a0 * np.cos(hd0)]))
     return C, w_b, f_b, an, ae, C0, f_b0
 
 
@@ -497,7 +595,7 @@ def _row_responses(flight: Flight, p: Parameters, dt: float, keys, earth: bool =
     """
     t, V, hd, roll, events = _sample(flight, p, dt)
     n = len(t)
-    kin = _kinematics(V, hd, roll, hd[0], dt, p, earth)
+    kin = _kinematics(V, hd, roll, hd[0], dt, p, earth, roll[0])
     F = _forcing(keys, kin, dt, p.gravity)                               # (Σm, 2, n−1) impulses
     size, spectrum = _kernel_spectrum(n, dt, p.radius, p.gravity)
     conv = np.fft.irfft(np.fft.rfft(F, size) * spectrum, size)[..., : n - 1]   # (Σm, 2, n−1)
@@ -666,7 +764,7 @@ def _drift_peaks(items, p: Parameters, dt: float):
     V = np.array([s.V[:n] for s in items])
     hd = np.array([s.hd[:n] for s in items])
     roll = np.array([s.roll[:n] for s in items])
-    kin = _kinematics(V, hd, roll, hd[:, 0], dt, p)
+    kin = _kinematics(V, hd, roll, hd[:, 0], dt, p, roll0=roll[:, 0])
     dr, _ = _channel(_forcing(("gyro.drift",), kin, dt, p.gravity), 0, dt, p)   # (3, 2, B, n−1)
     Sg = _sign_patterns(dr.shape[0])
     X = np.einsum("pa,abt->bpt", Sg, dr[:, 0])
@@ -708,7 +806,7 @@ def _window_peaks(items, p: Parameters, dt: float, keys, terms):
     V = np.array([_window(s.V, s.first, W + 1) for s in items])
     hd = np.array([_window(s.hd, s.first, W + 1) for s in items])
     roll = np.array([_window(s.roll, s.first, W + 1) for s in items])
-    kin = _kinematics(V, hd, roll, [s.hd[0] for s in items], dt, p)
+    kin = _kinematics(V, hd, roll, [s.hd[0] for s in items], dt, p, roll0=[s.roll[0] for s in items])
     F = _forcing(keys, kin, dt, p.gravity)                            # (A, 2, B, W)
     dr, sums = _channel(F, first, dt, p)
     Sg, rows = _block_patterns(tuple(keys))
@@ -830,13 +928,15 @@ def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top)
             return Flight(f.manoeuvres, f.speed, float(x))
         man = list(f.manoeuvres)
         m = man[i]
-        man[i] = Manoeuvre("turn", angle=math.copysign(float(x), m.angle), bank=m.bank)
+        man[i] = Manoeuvre("turn", angle=math.copysign(float(x), m.angle), bank=m.bank,
+                           in_progress=m.in_progress)
         return Flight(tuple(man), f.speed, f.start)
 
     def val(i, x):
         v = variant(i, x)
         try:
-            if i != "start" and not _turn_fits(v.manoeuvres[i].angle, v.manoeuvres[i].bank, p, _speed_at(v, i)):
+            m = v.manoeuvres[i] if i != "start" else None
+            if m is not None and not _turn_fits(m.angle, m.bank, p, _speed_at(v, i), m.in_progress):
                 return 0.0
             if v.start >= p.outage:
                 return 0.0
@@ -849,12 +949,15 @@ def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top)
             continue
         a = abs(m.angle)
         lo, hi = max(step / 4, a - step), min(abs(p.turn_angle), a + step)
+        if m.in_progress:
+            r_lo, r_hi = _remaining_limits(p, m.bank, loss_turn(p)[1])
+            lo, hi = max(r_lo, a - step), min(r_hi, a + step)
         res = minimize_scalar(lambda x: -val(i, x), bounds=(lo, hi), method="bounded",
                               options={"xatol": math.radians(0.5)})
         if -res.fun > best_value:
             f = variant(i, res.x)
             best_value = -res.fun
-    if f.manoeuvres:
+    if f.manoeuvres and not f.in_turn:      # a loss in a turn starts at the loss
         top = start_top(f)
         if top > 0:
             res = minimize_scalar(lambda x: -val("start", x), bounds=(0.0, top), method="bounded",
@@ -904,7 +1007,8 @@ def envelope_bounds(p: Parameters, dt: float = DT, refine: bool = True) -> dict:
             for kh, rb in unit.items()}
 
 
-#: fields of Parameters that do not enter the envelope search (set to their defaults in its key)
+#: fields of Parameters that do not enter the envelope search (set to their defaults in its key;
+#: of ``aided``, the turn of a loss in a turn is kept, :func:`loss_turn`)
 _NOT_IN_SEARCH = ("source", "horizon", "allocation_method", "allocation_weights", "random_reading",
                   "random_tau_gyro", "random_tau_accel",
                   "aided")
@@ -916,8 +1020,15 @@ def without_unread(p: Parameters) -> Parameters:
     defaults: the key under which their results are cached, so that a change of
     those fields finds them."""
     import dataclasses
-    return dataclasses.replace(p, **{f.name: f.default for f in dataclasses.fields(p)
-                                     if f.name in _NOT_IN_SEARCH})
+    q = dataclasses.replace(p, **{f.name: f.default for f in dataclasses.fields(p)
+                                  if f.name in _NOT_IN_SEARCH})
+    if loss_turn(p) is None:
+        return q
+    # of the aided phase, the search reads the turn in which GNSS may be lost
+    a = p.aided
+    return dataclasses.replace(q, aided=dataclasses.replace(
+        a, duration=0.0, position_accuracy=0.0, velocity_accuracy=0.0, update_rate=0.0,
+        turn_interval=0.0, initial_heading_accuracy=0.0, initial_tilt_accuracy=0.0))
 
 
 @lru_cache(maxsize=16)
@@ -977,7 +1088,9 @@ def verification_flights(p: Parameters) -> list:
     families at its largest bank: single turns at 45°, 90°, 135° and the
     largest heading change, right and left, at both ends of the speed range;
     the S-turn of two opposite largest turns; a turn followed and preceded by
-    the speed change; straight flight.
+    the speed change; straight flight; and, when GNSS may be lost in a turn
+    (:func:`loss_turn`), the loss halfway through the aided turn's held bank,
+    right and left, and right followed by the largest turn back.
     """
     eb = envelope_bounds(p)
     out = []
@@ -1007,6 +1120,15 @@ def verification_flights(p: Parameters) -> list:
         add(Flight((turn, dv), v0), "turn, then speed change")
         add(Flight((dv, turn), v0), "speed change, then turn")
     add(Flight((), p.speed), "straight")
+    lt = loss_turn(p)
+    if lt is not None:
+        lo, hi = _remaining_limits(p, *lt)
+        for d in (1.0, -1.0):
+            first = Manoeuvre("turn", angle=d * 0.5 * (lo + hi), bank=lt[0], in_progress=True)
+            add(Flight((first,), p.speed), "loss in a turn")
+            if d > 0 and p.turns >= 2 and p.reversals:
+                add(Flight((first, Manoeuvre("turn", angle=-top, bank=p.bank)), p.speed),
+                    "loss in a turn, then a turn back")
     return out
 
 

@@ -802,7 +802,8 @@ AIDED_CHOICES = {
                     "aided.turn_interval joined by turns of aided.turn_angle"),
     "loss": Choice("aided", AIDED_LOSS,
                    "where in a manoeuvre GNSS may be lost: in straight flight at the end of the "
-                   "aided phase, or anywhere in its last turn (the worst point is taken)"),
+                   "aided phase, or anywhere in its last turn (the worst point is taken; the "
+                   "envelope then holds outages that start in that turn)"),
 }
 
 
