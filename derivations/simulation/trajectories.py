@@ -196,56 +196,35 @@ def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,
     if t_hold < 0:
         raise ValueError("turn angle too small for this bank / roll rate; "
                          "reduce the bank angle")
-    if in_progress:
-        return _turn_in_progress(delta_psi, sgn, bank, roll_rate, k, dpsi_roll, turn_rate,
-                                 t_roll, t_hold)
-    duration = 2 * t_roll + t_hold
+    # the roll-in: none when the turn is in progress (flown before the segment)
+    t_in, psi_in = (0.0, 0.0) if in_progress else (t_roll, dpsi_roll)
+    duration = t_hold + t_roll if in_progress else 2 * t_roll + t_hold
 
     def profile(tau, V0, psi0):
         tau = np.asarray(tau, dtype=float)
         roll = np.empty_like(tau)
         dpsi = np.empty_like(tau)
-        a = tau <= t_roll
-        b = (tau > t_roll) & (tau <= t_roll + t_hold)
-        c = tau > t_roll + t_hold
+        a = tau <= t_in if t_in > 0 else np.zeros(tau.shape, dtype=bool)
+        b = ~a & (tau <= t_in + t_hold)
+        c = ~a & ~b
         roll[a] = roll_rate * tau[a]
         dpsi[a] = k * (-np.log(np.cos(roll[a])))
         roll[b] = bank
-        dpsi[b] = dpsi_roll + turn_rate * (tau[b] - t_roll)
+        dpsi[b] = psi_in + turn_rate * (tau[b] - t_in)
         s = np.clip(duration - tau[c], 0.0, t_roll)   # time left to wings level
         roll[c] = roll_rate * s
         dpsi[c] = abs(delta_psi) - k * (-np.log(np.cos(roll[c])))
         return np.full_like(tau, V0), psi0 + sgn * dpsi, sgn * roll
 
-    return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi),
-                   f"turn {np.rad2deg(delta_psi):g} deg at bank "
-                   f"{np.rad2deg(bank):g} deg, roll rate "
-                   f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)",
-                   is_manoeuvre=True)
-
-
-def _turn_in_progress(delta_psi, sgn, bank, roll_rate, k, dpsi_roll, turn_rate, t_roll, t_hold):
-    """The rest of a coordinated turn from its held bank: hold, then roll out
-    (:func:`turn` with ``in_progress``; the same ramp and turn rate)."""
-    duration = t_hold + t_roll
-
-    def profile(tau, V0, psi0):
-        tau = np.asarray(tau, dtype=float)
-        roll = np.empty_like(tau)
-        dpsi = np.empty_like(tau)
-        b = tau <= t_hold
-        c = ~b
-        roll[b] = bank
-        dpsi[b] = turn_rate * tau[b]
-        s = np.clip(duration - tau[c], 0.0, t_roll)   # time left to wings level
-        roll[c] = roll_rate * s
-        dpsi[c] = abs(delta_psi) - k * (-np.log(np.cos(roll[c])))
-        return np.full_like(tau, V0), psi0 + sgn * dpsi, sgn * roll
-
-    return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi),
-                   f"the rest of a turn at bank {np.rad2deg(bank):g} deg: "
-                   f"{np.rad2deg(delta_psi):g} deg more, then roll-out at "
-                   f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)",
+    if in_progress:
+        name = (f"the rest of a turn at bank {np.rad2deg(bank):g} deg: "
+                f"{np.rad2deg(delta_psi):g} deg more, then roll-out at "
+                f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)")
+    else:
+        name = (f"turn {np.rad2deg(delta_psi):g} deg at bank "
+                f"{np.rad2deg(bank):g} deg, roll rate "
+                f"{np.rad2deg(roll_rate):g} deg/s ({duration:.1f} s)")
+    return Segment(duration, profile, lambda V0, psi0: (V0, psi0 + delta_psi), name,
                    is_manoeuvre=True)
 
 
