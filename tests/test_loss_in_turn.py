@@ -150,3 +150,15 @@ def test_in_level_flight_it_is_the_direction_levelling():
         @ f_true + np.array([1e-3, -2e-3, 0.5e-3])
     assert np.allclose(sd.levelled_in_turn_rph(rph, f_true, f_meas),
                        sd.levelled_rph(rph, f_true, f_meas), atol=1e-9)
+
+
+def test_the_joint_allocation_holds_on_the_flights_that_start_in_a_turn():
+    # the allocation searches the envelope the published bounds search (its key
+    # keeps the aided turn), and its limits hold, in the linear model, on every
+    # flight that starts in a turn
+    from derivations.specification import budget
+    a = budget.allocate(P)
+    assert a.flights == len(E.flights(P))
+    x, z = np.asarray(a.x), a.z
+    for f in E.loss_in_turn_flights(P):
+        assert budget.terms(f, P, P.horizon).load(x, z)[0].max() <= 1 + 1e-6, f.describe()

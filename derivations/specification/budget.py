@@ -452,6 +452,9 @@ def allocate(p: Parameters, method: str | None = None, horizon: str | None = Non
     norm = replace(p, **{name: getattr(Parameters, name) for name in E._NOT_IN_SEARCH
                          if name not in keep and hasattr(Parameters, name)}, delta_r=1.0)
     norm = replace(norm, allocation_weights=p.allocation_weights if method == "weighted" else ())
+    # of the aided phase, the envelope reads the turn in which GNSS may be lost
+    # (its flights that start in that turn): kept, as the published bounds keep it
+    norm = replace(norm, aided=E.without_unread(p).aided)
     return _allocate_cached(norm, method, h, float(dt))
 
 
