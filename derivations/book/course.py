@@ -207,9 +207,7 @@ def _heading_forcing():
 def _kf_transition():
     from ..theory import kalman as TK
     Phi, _ = TK.discrete_model()
-    nu = {sp.sqrt(S.g) * TK.h / sp.sqrt(S.R): S.nu * TK.h, sp.sqrt(S.g) / sp.sqrt(S.R): S.nu}
-    return _matrix_rows(_pairs((r"\Phi(h) = e^{F h}",
-                                Phi.applyfunc(lambda e: sp.simplify(e.subs(S.R, S.g / S.nu ** 2))))))
+    return _matrix_rows(_pairs((r"\Phi(h) = e^{F h}", TK.in_nu(Phi))))
 
 
 def _matrix_rows(pairs):

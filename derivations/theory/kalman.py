@@ -35,7 +35,7 @@ from . import symbols as S
 from .channel import kinematic_model
 
 __all__ = ["STATE", "NOISE", "h", "N_a", "N_w", "continuous_model", "discrete_model",
-           "first_order_Q", "observability", "heading_observability", "joseph_is_short_form",
+           "first_order_Q", "Q_series", "in_nu", "observability", "heading_observability", "joseph_is_short_form",
            "measurement", "numeric_discrete"]
 
 #: the state of the lesson's filter: position, velocity, tilt, accelerometer bias
@@ -94,10 +94,20 @@ def _discrete_disk():
     return Phi, Q
 
 
+def Q_series(order: int) -> sp.Matrix:
+    """Q(h) to O(h^order): each entry's Taylor polynomial in h of degree below ``order``."""
+    _, Q = discrete_model()
+    return Q.applyfunc(lambda e: sp.series(e, h, 0, order).removeO())
+
+
 def first_order_Q() -> sp.Matrix:
     """The leading term of Q in h: G·Q_c·Gᵀ·h (what a coarse filter uses)."""
-    _, Q = discrete_model()
-    return Q.applyfunc(lambda e: sp.series(e, h, 0, 2).removeO())
+    return Q_series(2)
+
+
+def in_nu(M: sp.Matrix) -> sp.Matrix:
+    """``M`` written with the Schuler frequency ν (R = g/ν²), each entry simplified."""
+    return M.applyfunc(lambda e: sp.simplify(e.subs(S.R, S.g / S.nu ** 2)))
 
 
 def measurement() -> sp.Matrix:
