@@ -52,6 +52,14 @@ def test_the_flights_that_start_in_a_turn():
     # both directions, each alone and followed by a manoeuvre
     assert {math.copysign(1, f.manoeuvres[0].angle) for f in fl} == {1.0, -1.0}
     assert {len(f.manoeuvres) for f in fl} == {1, 2}
+    # a turn that follows the turn in progress takes every angle of the single
+    # turns' grid, either way (on the largest angle alone, the verdict's enumerated
+    # flights missed the unit's refined worst case, a turn back of about 150°, by 1.3 %)
+    follow = {abs(f.manoeuvres[1].angle) for f in fl if len(f.manoeuvres) == 2
+              and f.manoeuvres[1].kind == "turn"}
+    assert follow == set(E._turn_angles(P))
+    assert {math.copysign(1, f.manoeuvres[0].angle * f.manoeuvres[1].angle) for f in fl
+            if len(f.manoeuvres) == 2 and f.manoeuvres[1].kind == "turn"} == {1.0, -1.0}
 
 
 def test_no_flight_starts_in_a_turn_when_the_loss_is_in_straight_flight():

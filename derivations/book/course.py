@@ -27,7 +27,7 @@ import sympy as sp
 import yaml
 
 from ..theory import symbols as S
-from .display import latex, textbook
+from .display import latex, rows_with_cr, textbook
 
 ROOT = Path(__file__).resolve().parents[2]
 COURSE_FILE = ROOT / "book" / "course.yml"
@@ -211,8 +211,7 @@ def _kf_transition():
 
 
 def _matrix_rows(pairs):
-    # matrix rows as \cr, not \\: Sphinx wraps math holding \\ in a split environment
-    return [(l, r.replace("\\\\", r"\cr ")) for l, r in pairs]
+    return [(l, rows_with_cr(r)) for l, r in pairs]
 
 
 def _kf_process_noise():

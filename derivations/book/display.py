@@ -175,9 +175,16 @@ def symbolic_row_table():
     return Markdown("\n".join(lines))
 
 
+def rows_with_cr(tex: str) -> str:
+    """``tex`` with every row break ``\\\\`` (a matrix's rows) written ``\\cr``: Sphinx
+    wraps a display that holds ``\\\\`` in a split environment, where MathJax
+    refuses ``\\tag``."""
+    return tex.replace("\\\\", r"\cr ")
+
+
 def matrix_equations(pairs, tag=None) -> Math:
     """Like :func:`aligned`, for sides that are matrices: their rows are separated by
-    ``\\cr`` as well (Sphinx wraps math holding ``\\\\`` in a split environment)."""
-    body = r" \cr ".join(f"{latex(l)} &= {latex(r)}" for l, r in pairs).replace("\\\\", r"\cr ")
+    ``\\cr`` as well (:func:`rows_with_cr`)."""
+    body = rows_with_cr(r" \cr ".join(f"{latex(l)} &= {latex(r)}" for l, r in pairs))
     suffix = rf" \tag{{{tag}}}" if tag is not None else ""
     return Math(rf"\begin{{aligned}}{body}\end{{aligned}}{suffix}")

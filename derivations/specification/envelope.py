@@ -361,10 +361,10 @@ def loss_in_turn_flights(p: Parameters) -> list:
     specific force, see :func:`_kinematics`) and at the aided speed
     ``flight.speed``; the rest of the turn, right or left, on a grid of
     :data:`LOSS_STEPS` steps of the heading change still to come, is flown
-    alone, or followed by one manoeuvre of the envelope: the largest turn the
-    same way or (with reversals) the other way (when the envelope allows two
-    turns: the turn in progress is one of the outage's), or a speed change of
-    each allowed sign. Empty when the loss is in straight flight.
+    alone, or followed by one manoeuvre of the envelope: a turn of each angle
+    of the single turns' grid, the same way or (with reversals) the other way
+    (when the envelope allows two turns: the turn in progress is one of the
+    outage's), or a speed change of each allowed sign. Empty when the loss is in straight flight.
     """
     lt = loss_turn(p)
     if lt is None:
@@ -374,14 +374,14 @@ def loss_in_turn_flights(p: Parameters) -> list:
     if hi < lo - 1e-12:
         return []
     rest = sorted({lo + (hi - lo) * k / LOSS_STEPS for k in range(LOSS_STEPS + 1)})
-    top = abs(p.turn_angle)
     out = []
     for d in (1.0, -1.0):
         follow = [()]
         if p.turns >= 2:        # the turn in progress is one of the outage's turns
             for e in ((1.0, -1.0) if p.reversals else (1.0,)):
-                if _turn_fits(e * d * top, p.bank, p, p.speed):
-                    follow.append((Manoeuvre("turn", angle=e * d * top, bank=p.bank),))
+                for a in _turn_angles(p):
+                    if _turn_fits(e * d * a, p.bank, p, p.speed):
+                        follow.append((Manoeuvre("turn", angle=e * d * a, bank=p.bank),))
         if p.speed_changes >= 1:
             for sgn in _dv_signs(p):
                 dv = sgn * abs(p.delta_v)

@@ -43,8 +43,8 @@ LABEL = {
     "accel.bias": ("accel", "bias Δa"),
     "accel.scale_factor": ("accel", "scale factor δka"),
     "accel.misalignment": ("accel", "misalignment a_max"),
-    "initial.heading": ("at the loss", "heading error δψ₀"),
-    "initial.velocity": ("at the loss", "horizontal velocity error δv₀"),
+    "initial.heading": ("initial", "heading error δψ₀"),
+    "initial.velocity": ("initial", "horizontal velocity error δv₀"),
 }
 
 #: the characteristic manoeuvre of each row of the paper (single-manoeuvre bounds)
