@@ -19,8 +19,8 @@ from derivations.specification import params, spec
 ROOT = Path(__file__).resolve().parent.parent
 P = params.load(ROOT / "parameters.yml")
 #: the loss of GNSS in straight flight: the envelope's own manoeuvres govern every
-#: row (with the loss in a turn, the aided turn governs the accelerometer scale
-#: factor, whatever the envelope's turn angle or speed change; tests/test_loss_in_turn.py)
+#: row (with the loss in a turn, flights that start in the aided turn govern the
+#: accelerometer bias and scale factor: tests/test_loss_in_turn.py)
 PS = dataclasses.replace(P, aided=P.aided.with_overrides(loss="straight"))
 #: the paper's single manoeuvre: one 180° turn at 200 m/s, no speed change
 SINGLE = P.with_overrides(speed=200.0, speed_min=200.0)

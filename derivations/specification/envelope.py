@@ -364,7 +364,9 @@ def loss_in_turn_flights(p: Parameters) -> list:
     alone, or followed by one manoeuvre of the envelope: a turn of each angle
     of the single turns' grid, the same way or (with reversals) the other way
     (when the envelope allows two turns: the turn in progress is one of the
-    outage's), or a speed change of each allowed sign. Empty when the loss is in straight flight.
+    outage's), or a speed change of each allowed sign. As in every sequence of
+    the envelope, the manoeuvres follow each other without a straight leg.
+    Empty when the loss is in straight flight.
     """
     lt = loss_turn(p)
     if lt is None:
