@@ -824,36 +824,6 @@ def signable_table(p: Parameters) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------------------
-# the joint worst case of any set of limits (the prediction flies the same model)
-# --------------------------------------------------------------------------
-
-def joint_peak(p: Parameters, det: dict, rand: dict | None = None, horizon: str | None = None,
-               dt: float = E.DT) -> tuple[float, object, float]:
-    """max over the envelope's flights and times of (|deterministic| + k·σ)/δr, the
-    deterministic rows at ``det`` (SI, every axis, worst joint signs), the random
-    rows at ``rand`` (SI). Returns ``(ratio, flight, time)``."""
-    h = horizon or p.horizon
-    x = np.array([(det.get(k) or 0.0) / spec.bound(k, p, h) if math.isfinite(spec.bound(k, p, h))
-                  else 0.0 for k in KEYS]) / (1 - p.margin)
-    if rand:
-        coarse = _rho_table(replace(p, source=""))[0]
-        var = sum((rand[key] * RR.unit_sigma(key, p, coarse)) ** 2 for key in rand if rand[key])
-        radius = (coarse, RR.k_factor(p.random_reading) * np.sqrt(var) / p.delta_r)
-    best = (0.0, None, 0.0)
-    for f in E.flights(p):
-        tm = terms(f, p, h, dt)
-        g = support(tm.E * x[tm.rows][:, None, None])[0]
-        if rand:
-            g = g * (1 - p.margin) + np.interp(np.minimum(tm.time, p.outage), *radius)
-        else:
-            g = g * (1 - p.margin)
-        j = int(np.argmax(g))
-        if g[j] > best[0]:
-            best = (float(g[j]), f, float(tm.time[j]))
-    return best
-
-
-# --------------------------------------------------------------------------
 # sensitivity (generated module only)
 # --------------------------------------------------------------------------
 
