@@ -17,6 +17,7 @@ The published bound on a flight that starts in a turn is flown in pyins by the
 governing checks of test_verification (accel.scale_factor's governing flight of
 the default file starts in a turn: asserted here).
 """
+import contextlib
 import dataclasses
 import math
 
@@ -96,6 +97,30 @@ def test_the_default_files_accel_scale_factor_is_governed_by_a_loss_in_a_turn():
     assert E.governing_flight("accel.scale_factor", P).in_turn
     straight = E.bound("accel.scale_factor", _straight_loss(P))
     assert E.bound("accel.scale_factor", P) < 0.5 * straight
+
+
+def test_the_shortest_turn_in_progress_is_flown_in_pyins_gravity():
+    """The envelope lets the turn in progress be as short as its roll-out in the
+    file's gravity; pyins' runs coordinate the turns in WGS 84 gravity, where a
+    larger g makes that ramp longer. Such a turn is flown as its roll-out alone
+    there (a property test's file, g = 9.6 m/s², met "turn angle too small" in
+    the command line), and a turn the gravity allows is flown as the envelope
+    says."""
+    from derivations.simulation import trajectories as tr
+    p = P.with_overrides(gravity="9.6 m/s^2")
+    bank, angle = E.loss_turn(p)
+    lo, hi = E._remaining_limits(p, bank, angle)
+    g = p.gravity * 1.02                      # pyins' gravity, larger than the file's
+    for x, flown in ((lo, 0.5 * tr.turn_ramps(bank, p.roll_rate, p.speed, g)), (hi, hi)):
+        f = E.Flight((E.Manoeuvre("turn", angle=-x, bank=bank, in_progress=True),), p.speed)
+        with pytest.raises(ValueError, match="too small") if x == lo else contextlib.nullcontext():
+            tr.turn(-x, bank, p.roll_rate, p.speed, g, in_progress=True)
+        (seg,) = E.segments(f, p, g)
+        assert seg.end(p.speed, 0.0)[1] == pytest.approx(-flown, rel=1e-12)
+        # in the file's own gravity, the turn is the envelope's
+        (seg,) = E.segments(f, p, p.gravity)
+        assert seg.end(p.speed, 0.0)[1] == pytest.approx(-x, rel=1e-12)
+    assert 0.5 * tr.turn_ramps(bank, p.roll_rate, p.speed, g) == pytest.approx(lo * 1.02, rel=1e-12)
 
 
 def _accel_forcing(f, p, roll0):

@@ -208,13 +208,25 @@ class Flight:
 
 
 def segments(flight: Flight, p: Parameters, g: float):
-    """The trajectory segments of a flight (shared with the strapdown runs)."""
+    """The trajectory segments of a flight (shared with the strapdown runs).
+
+    ``g`` is the gravity the turns are coordinated in: the file's for the linear
+    model, pyins' (WGS 84 at the file's latitude and altitude) for the strapdown
+    runs. The envelope lets a turn be as short as its ramps in the file's gravity
+    (a turn in progress at the loss: its roll-out alone); where ``g`` is larger,
+    such a turn is flown as its ramps alone in ``g``, a heading change larger by
+    the ratio of the two gravities (rather than a turn that cannot be flown).
+    """
     from ..simulation import trajectories as tr
     segs = [tr.straight(flight.start)] if flight.start > 0 else []
     V = flight.speed
     for m in flight.manoeuvres:
         if m.kind == "turn":
-            segs.append(tr.turn(m.angle, m.bank, p.roll_rate, V, g, m.in_progress))
+            angle = m.angle
+            least = tr.turn_ramps(m.bank, p.roll_rate, V, g) * (0.5 if m.in_progress else 1.0)
+            if g != p.gravity and abs(angle) < least:
+                angle = math.copysign(least, angle)
+            segs.append(tr.turn(angle, m.bank, p.roll_rate, V, g, m.in_progress))
         else:
             segs.append(tr.speed_change(m.dv, p.acceleration))
             V += m.dv
