@@ -176,18 +176,35 @@ def test_valid_file_gives_finite_positive_bounds_linear_in_delta_r(tmp_path_fact
         assert b.paper == pytest.approx(2 * a.paper, rel=1e-9)
 
 
-def _refused_unverified(data, out, err):
+def _refused_unverified(data, path, out, err):
     """Exit 1 is the command refusing a bound the strapdown simulation does not
-    confirm: one line naming the row, nothing printed. It is allowed in the
-    paper's reading only (the manoeuvre rows taken at their Schuler peak long
-    after the outage, where the book's linear model, without the Earth's rate and
-    on the file's Earth rather than pyins' WGS 84 one, can differ from the
-    strapdown simulation by more than a 3 % margin: first drawn example, δr 10 m,
-    10 s outage, gyro scale factor 1.004 δr). In the outage reading, the default,
-    an in-range parameter set always verifies."""
-    assert data["requirement"]["horizon"] == "worst", err
+    confirm: one line naming the row, nothing printed. It is allowed where the
+    book's linear model and pyins fly different Earths by more than the margin
+    covers:
+
+    * the paper's reading (the manoeuvre rows taken at their Schuler peak long
+      after the outage, where the linear model, without the Earth's rate and on
+      the file's Earth rather than pyins' WGS 84 one, can differ from the strapdown
+      simulation by more than a 3 % margin: first drawn example, δr 10 m, 10 s
+      outage, gyro scale factor 1.004 δr);
+    * in the outage reading, a row governed by a loss of GNSS in a turn on a file
+      whose gravity is more than 1 % from pyins' at its latitude and altitude
+      (drawn: g = 9.6 m/s² at the equator, where pyins' is 9.78; 10 s outage,
+      accelerometer misalignment 1.007 δr on the turn in progress then a speed
+      change; with g = 9.78 m/s² the same file verifies).
+
+    Otherwise, in the outage reading, an in-range parameter set always verifies."""
     assert out == "" and len(err.strip().splitlines()) == 1, err
     assert err.startswith("error: verification failed: the strapdown simulation exceeds δr: "), err
+    if data["requirement"]["horizon"] == "worst":
+        return
+    from derivations.simulation import trajectories as tr
+    from derivations.specification import envelope as E
+    p = params.load(path)
+    key = err.split("exceeds δr: ", 1)[1].split(" ", 1)[0]
+    assert key in spec.ROW_KEYS, err
+    assert E.governing_flight(key, p).in_turn, err
+    assert abs(p.gravity / tr._gravity(p.latitude, p.altitude) - 1) > 0.01, err
 
 
 # each example runs the envelope search, the joint budget and the strapdown
@@ -203,7 +220,7 @@ def test_valid_file_through_the_command_line(tmp_path_factory, capsys, case):
         assert out == "" and len(err.strip().splitlines()) == 1 and "allowed" in err
         return
     if code == 1:
-        _refused_unverified(data, out, err)
+        _refused_unverified(data, path, out, err)
         return
     assert code == 0, err
     assert err == ""
@@ -231,7 +248,7 @@ def test_json_parses_and_is_finite(tmp_path_factory, capsys, case):
         assert out == "" and len(err.strip().splitlines()) == 1
         return
     if code == 1:
-        _refused_unverified(data, out, err)
+        _refused_unverified(data, path, out, err)
         return
     assert code == 0, err
     doc = json.loads(out)
