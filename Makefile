@@ -12,6 +12,17 @@ STAMP  := $(VENV)/.installed-$(shell cat requirements.txt pyproject.toml | sha25
 # notebooks; the others come from jupyter-cache (_build/.jupyter_cache).
 JB_FLAGS := -W -n --keep-going
 
+# One BLAS thread per process: make test runs the book's build, the early tests
+# and the late tests' two workers side by side on two cores, so a second BLAS
+# thread only contends (measured: a cold envelope search and allocation of a
+# changed file beside two busy loops, 176 s with OpenBLAS's threads, 119 s with
+# one). The results are bit-identical (every pickle of the default file's table
+# and allocation compared); the strapdown and covariance runs already limit
+# themselves with threadpoolctl.
+export OPENBLAS_NUM_THREADS := 1
+export OMP_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
+
 .PHONY: book test test-early test-late env sysdeps notebooks codegen bench pdf clean trace-tests edition student student-html instructor course-editions
 
 env: $(STAMP)

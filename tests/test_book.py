@@ -129,7 +129,11 @@ def test_a_changed_parameter_file_changes_the_specification(tmp_path):
         os.environ.clear()
         os.environ.update(env)
         try:
-            NotebookClient(nb, timeout=600, kernel_name="python3",
+            # the second file's first cell searches its envelope and allocates its
+            # budget cold, while the other worker and the early tests hold both cores
+            # (stop 29's CI passed 600 s in that cell; 80 s here on an idle machine):
+            # the limit catches a hang, not a slow machine
+            NotebookClient(nb, timeout=1800, kernel_name="python3",
                            resources={"metadata": {"path": str(ROOT / "notebooks")}}).execute()
         finally:
             os.environ.clear()

@@ -51,7 +51,9 @@ def _run_on_a_terminal(args, env):
             got.append(data)
     reader = threading.Thread(target=read)
     reader.start()
-    out, _ = proc.communicate(timeout=600)
+    # a cold table on a shared machine takes minutes (1000 s for this test's two
+    # calls in a local CI run): the limit catches a hang, not a slow machine
+    out, _ = proc.communicate(timeout=1800)
     reader.join(timeout=60)
     os.close(master)
     return proc.returncode, out.decode("utf-8"), b"".join(got).decode("utf-8", "replace")
@@ -65,7 +67,7 @@ def test_a_cold_call_shows_one_progress_line_on_a_terminal_and_nothing_when_pipe
     assert "\n" not in term
     assert term.endswith("\r\x1b[K")
     piped = subprocess.run([sys.executable, "-m", "derivations", "table"], capture_output=True,
-                           text=True, env=_env(tmp_path / "cache-pipe"), cwd=ROOT, timeout=600)
+                           text=True, env=_env(tmp_path / "cache-pipe"), cwd=ROOT, timeout=1800)
     assert piped.returncode == 0
     assert piped.stderr == ""
     assert piped.stdout == out
