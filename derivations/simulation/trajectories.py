@@ -47,7 +47,7 @@ from ..common.cache import disk_cache
 # at one point (:func:`_earth_at`, cached on disk)
 
 __all__ = [
-    "Trajectory", "Segment", "straight", "turn", "turn_ramps", "speed_change",
+    "Trajectory", "Segment", "straight", "turn", "turn_ramps", "least_turn", "speed_change",
     "concatenate", "sample", "grid_size", "straight_level_flight", "heading_turn_flight",
     "speed_change_flight", "schuler_period",
 ]
@@ -152,6 +152,15 @@ def turn_ramps(bank: float, roll_rate: float, speed: float, g: float) -> float:
     bank can fly (two ramps of (g/(V·p))·(−ln cos γ) each)."""
     k = g / (speed * roll_rate)
     return 2 * k * (-math.log(math.cos(bank)))
+
+
+def least_turn(bank: float, roll_rate: float, speed: float, g: float,
+               in_progress: bool = False) -> float:
+    """The smallest heading change [rad] :func:`turn` can fly with these
+    arguments: both ramps (:func:`turn_ramps`), or the roll-out alone for a
+    turn ``in_progress`` (already at the bank at τ = 0). The envelope's turn
+    grid, its loss-in-a-turn limits and the strapdown segments all ask this."""
+    return turn_ramps(bank, roll_rate, speed, g) * (0.5 if in_progress else 1.0)
 
 
 def turn(delta_psi: float, bank: float, roll_rate: float, speed: float,

@@ -223,7 +223,7 @@ def segments(flight: Flight, p: Parameters, g: float):
     for m in flight.manoeuvres:
         if m.kind == "turn":
             angle = m.angle
-            least = tr.turn_ramps(m.bank, p.roll_rate, V, g) * (0.5 if m.in_progress else 1.0)
+            least = tr.least_turn(m.bank, p.roll_rate, V, g, m.in_progress)
             if g != p.gravity and abs(angle) < least:
                 angle = math.copysign(least, angle)
             segs.append(tr.turn(angle, m.bank, p.roll_rate, V, g, m.in_progress))
@@ -361,7 +361,7 @@ def _remaining_limits(p: Parameters, bank: float, angle: float) -> tuple[float, 
     """The heading change still to come in a turn in progress at the loss: from
     its roll-out alone (the loss at the end of the held bank) to the turn less
     its roll-in (the loss as the bank is reached)."""
-    one = 0.5 * turn_ramps(bank, p, p.speed)
+    one = least_turn(bank, p, p.speed, in_progress=True)
     return one, angle - one
 
 
@@ -407,12 +407,13 @@ def loss_in_turn_flights(p: Parameters) -> list:
     return out
 
 
-def turn_ramps(bank: float, p: Parameters, V: float) -> float:
-    """Heading change [rad] of the roll-in and roll-out ramps of a coordinated
-    turn at ``bank``, roll rate ``p.roll_rate`` and speed ``V`` (the smallest
-    turn that can be flown; :func:`derivations.simulation.trajectories.turn`)."""
+def least_turn(bank: float, p: Parameters, V: float, in_progress: bool = False) -> float:
+    """The smallest heading change [rad] of a coordinated turn at ``bank``, roll
+    rate ``p.roll_rate``, speed ``V`` and the file's gravity: its roll-in and
+    roll-out, or its roll-out alone ``in_progress``
+    (:func:`derivations.simulation.trajectories.least_turn`)."""
     from ..simulation import trajectories as tr
-    return tr.turn_ramps(bank, p.roll_rate, V, p.gravity)
+    return tr.least_turn(bank, p.roll_rate, V, p.gravity, in_progress)
 
 
 def _turn_fits(angle, bank, p, V, in_progress=False):
@@ -420,7 +421,7 @@ def _turn_fits(angle, bank, p, V, in_progress=False):
         lt = loss_turn(p)
         lo, hi = _remaining_limits(p, bank, lt[1] if lt else 0.0)
         return lo - 1e-12 <= abs(angle) <= hi + 1e-12
-    return abs(angle) >= turn_ramps(bank, p, V) - 1e-12
+    return abs(angle) >= least_turn(bank, p, V) - 1e-12
 
 
 # --------------------------------------------------------------------------

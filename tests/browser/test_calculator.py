@@ -11,7 +11,9 @@ factors. The published bounds over the envelope follow δr exactly (spec.bound,
 spec.allocated at the typed δr) and are withheld, with the reason, when a
 flight input differs from the parameter file's. Then: bad input names the
 field and keeps the last good table; the downloaded CSV is the table shown; the plot has a curve per bound; every input
-is labelled and reachable with the keyboard; the calculator fits 800 px.
+is labelled and reachable with the keyboard; the calculator fits 800 px; the
+page's address holds the inputs, and opening it restores them (a value in it
+that cannot be read is named, and the table is the file's).
 
 Skips, with the reason, when the book is not built or Playwright/Chromium is
 missing (tests/browser/conftest.py).
@@ -189,7 +191,8 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
       return controls.map(c => [c.id, c.tagName === 'A' ? c.textContent.length > 0
                                 : !!(root.querySelector(`label[for="${c.id}"]`) || c.getAttribute('aria-label'))]);
     }""")
-    assert len(info) == 2 * len(INPUTS) + 3 and all(ok for _id, ok in info), info
+    # every input and its unit, the horizon, the CSV, the link to these inputs, the plot's parameter
+    assert len(info) == 2 * len(INPUTS) + 4 and all(ok for _id, ok in info), info
     # Tab from the first field walks through every control in order
     ids = [i for i, _ in info]
     page.focus(f"#{ids[0]}")
@@ -242,3 +245,72 @@ def test_published_bounds_follow_delta_r_and_are_withheld_for_other_flights(page
     # back to the file's outage (typed in seconds): the numbers return
     _set(page, "outage", f"{base.outage:g}", "s")
     assert table.get_attribute("data-state") == "ok"
+
+
+def _query(url: str) -> dict:
+    from urllib.parse import parse_qs, urlsplit
+    return {k: v[0] for k, v in parse_qs(urlsplit(url).query).items()}
+
+
+def _goto(pg, query: str):
+    """The same page at another address: ``query`` without the '?'."""
+    base = pg.url.split("?")[0].split("#")[0]
+    pg.goto(f"{base}?{query}", wait_until="load")
+    pg.wait_for_selector("div.spec-calculator[data-state] table.calc-single tbody tr")
+
+
+def test_the_address_holds_the_inputs_and_restores_them(page):
+    base = _base(page)
+    assert _query(page.url) == {}                     # the file's values: nothing to write
+    # a shared address: δr in nmi, the bank, the horizon and the plot's parameter
+    horizon = next(h for h in params.HORIZONS if h != page.locator("div.spec-calculator").get_attribute("data-horizon"))
+    _goto(page, f"delta_r=4&delta_r_unit=nmi&bank=45&horizon={horizon}&plot=bank&highlight=drift")
+    root = page.locator("div.spec-calculator")
+    assert root.get_attribute("data-state") == "ok"
+    assert page.locator("input[data-field='delta_r']").input_value() == "4"
+    assert page.locator("select[data-field='delta_r'] option:checked").text_content() == "nmi"
+    assert page.locator("input[data-field='bank']").input_value() == "45"
+    assert page.locator("select[id$='-horizon']").input_value() == horizon
+    assert page.locator(".calc-plot").get_attribute("data-param") == "bank"
+    q = base.with_overrides(delta_r=Q_(4, "nmi").to("m").magnitude, bank=math.radians(45), horizon=horizon)
+    rows = _rows(page)
+    for e in spec.single_table(q):
+        got = float(rows[e.key]["bound"]["value"])
+        assert abs(got - e.spec) <= 1e-9 * abs(e.spec), (e.key, got, e.spec)
+    # the bank is a flight input: the published bounds are withheld, as when typed
+    assert page.locator("table.calc-envelope").get_attribute("data-state") == "stale"
+    # a change is written into the address (and the link), Sphinx's key kept
+    _set(page, "delta_r", "5", "km")
+    got = _query(page.url)
+    assert got == {"delta_r": "5", "bank": "45", "horizon": horizon, "plot": "bank", "highlight": "drift"}, got
+    link = page.locator("div.spec-calculator a.calc-link").get_attribute("href")
+    assert _query("x" + link) == got
+    shown = _rows(page)
+    _goto(page, page.url.split("?")[1])
+    assert _rows(page) == shown
+    # back to the file's values: the address loses the calculator's keys
+    _set(page, "delta_r", f"{base.delta_r / 1000:g}", "km")
+    _set(page, "bank", f"{math.degrees(base.bank):g}", "deg")
+    page.locator("select[id$='-horizon']").select_option(root.get_attribute("data-horizon"))
+    page.locator("select[id$='-plot-param']").select_option(index=0)
+    assert _query(page.url) == {"highlight": "drift"}
+
+
+def test_an_address_that_cannot_be_read_is_named_and_the_table_is_the_files(page):
+    default_rows = _rows(page)
+    message = page.locator("div.spec-calculator .calc-message")
+    for query, words in (("bank=abc", ["manoeuvres.bank", "abc", "number"]),
+                         ("bank=95", ["manoeuvres.bank", "95 deg", "out of range"]),
+                         ("delta_r=3&delta_r_unit=furlong", ["requirement.delta_r", "furlong", "km, m, nmi"]),
+                         ("horizon=forever", ["horizon", "forever"])):
+        _goto(page, query)
+        assert page.locator("div.spec-calculator").get_attribute("data-state") == "error", query
+        shown = message.text_content()
+        assert all(w in shown for w in words), (query, shown, words)
+        assert _rows(page) == default_rows, query     # the parameter file's table
+        assert page.url.endswith("?" + query)         # the address is not rewritten
+    # choosing a unit mends the address's unknown one
+    _goto(page, "delta_r=3&delta_r_unit=furlong")
+    page.locator("select[data-field='delta_r']").select_option(label="km")
+    assert page.locator("div.spec-calculator").get_attribute("data-state") == "ok"
+    assert _query(page.url) == {"delta_r": "3"}
