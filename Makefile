@@ -14,11 +14,10 @@ JB_FLAGS := -W -n --keep-going
 
 # One BLAS thread per process: make test runs the book's build, the early tests
 # and the late tests' two workers side by side on two cores, so a second BLAS
-# thread only contends (measured: a cold envelope search and allocation of a
-# changed file beside two busy loops, 176 s with OpenBLAS's threads, 119 s with
-# one). The results are bit-identical (every pickle of the default file's table
-# and allocation compared); the strapdown and covariance runs already limit
-# themselves with threadpoolctl.
+# thread only contends (benchmarks/bench_blas_threads.py: a cold envelope search
+# and allocation of a changed file beside two busy processes, with OpenBLAS's
+# threads and with one, and whether the results are the same to the bit); the
+# strapdown and covariance runs already limit themselves with threadpoolctl.
 export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
@@ -138,6 +137,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_envelope.py
 	$(BIN)/python benchmarks/bench_aided.py
 	$(BIN)/python benchmarks/bench_cli.py
+	$(BIN)/python benchmarks/bench_blas_threads.py
 
 ## edition: release an edition: editions/edition-N.json of HEAD (see README)
 edition: $(STAMP)

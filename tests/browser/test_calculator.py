@@ -252,16 +252,22 @@ def _query(url: str) -> dict:
     return {k: v[0] for k, v in parse_qs(urlsplit(url).query).items()}
 
 
+def _address(pg) -> str:
+    """The page's address as its script left it (``pg.url`` follows
+    ``history.replaceState`` only when Playwright hears of it, later)."""
+    return pg.evaluate("window.location.href")
+
+
 def _goto(pg, query: str):
     """The same page at another address: ``query`` without the '?'."""
-    base = pg.url.split("?")[0].split("#")[0]
+    base = _address(pg).split("?")[0].split("#")[0]
     pg.goto(f"{base}?{query}", wait_until="load")
     pg.wait_for_selector("div.spec-calculator[data-state] table.calc-single tbody tr")
 
 
 def test_the_address_holds_the_inputs_and_restores_them(page):
     base = _base(page)
-    assert _query(page.url) == {}                     # the file's values: nothing to write
+    assert _query(_address(page)) == {}                     # the file's values: nothing to write
     # a shared address: δr in nmi, the bank, the horizon and the plot's parameter
     horizon = next(h for h in params.HORIZONS if h != page.locator("div.spec-calculator").get_attribute("data-horizon"))
     _goto(page, f"delta_r=4&delta_r_unit=nmi&bank=45&horizon={horizon}&plot=bank&highlight=drift")
@@ -281,19 +287,19 @@ def test_the_address_holds_the_inputs_and_restores_them(page):
     assert page.locator("table.calc-envelope").get_attribute("data-state") == "stale"
     # a change is written into the address (and the link), Sphinx's key kept
     _set(page, "delta_r", "5", "km")
-    got = _query(page.url)
+    got = _query(_address(page))
     assert got == {"delta_r": "5", "bank": "45", "horizon": horizon, "plot": "bank", "highlight": "drift"}, got
     link = page.locator("div.spec-calculator a.calc-link").get_attribute("href")
     assert _query("x" + link) == got
     shown = _rows(page)
-    _goto(page, page.url.split("?")[1])
+    _goto(page, _address(page).split("?")[1])
     assert _rows(page) == shown
     # back to the file's values: the address loses the calculator's keys
     _set(page, "delta_r", f"{base.delta_r / 1000:g}", "km")
     _set(page, "bank", f"{math.degrees(base.bank):g}", "deg")
     page.locator("select[id$='-horizon']").select_option(root.get_attribute("data-horizon"))
     page.locator("select[id$='-plot-param']").select_option(index=0)
-    assert _query(page.url) == {"highlight": "drift"}
+    assert _query(_address(page)) == {"highlight": "drift"}
 
 
 def test_an_address_that_cannot_be_read_is_named_and_the_table_is_the_files(page):
@@ -308,9 +314,9 @@ def test_an_address_that_cannot_be_read_is_named_and_the_table_is_the_files(page
         shown = message.text_content()
         assert all(w in shown for w in words), (query, shown, words)
         assert _rows(page) == default_rows, query     # the parameter file's table
-        assert page.url.endswith("?" + query)         # the address is not rewritten
+        assert _address(page).endswith("?" + query)         # the address is not rewritten
     # choosing a unit mends the address's unknown one
     _goto(page, "delta_r=3&delta_r_unit=furlong")
     page.locator("select[data-field='delta_r']").select_option(label="km")
     assert page.locator("div.spec-calculator").get_attribute("data-state") == "ok"
-    assert _query(page.url) == {"delta_r": "3"}
+    assert _query(_address(page)) == {"delta_r": "3"}
