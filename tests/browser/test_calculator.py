@@ -315,6 +315,8 @@ def test_an_address_that_cannot_be_read_is_named_and_the_table_is_the_files(page
         assert all(w in shown for w in words), (query, shown, words)
         assert _rows(page) == default_rows, query     # the parameter file's table
         assert _address(page).endswith("?" + query)         # the address is not rewritten
+        # the link is the table shown: the parameter file's values (no query)
+        assert "?" not in page.locator("div.spec-calculator a.calc-link").get_attribute("href"), query
     # choosing a unit mends the address's unknown one
     _goto(page, "delta_r=3&delta_r_unit=furlong")
     page.locator("select[data-field='delta_r']").select_option(label="km")
