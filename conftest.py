@@ -55,6 +55,12 @@ SLOW_MODULES = {
 BOOK_MODULES = {"test_book.py", "test_pdf.py", "test_rebuild.py", "test_reqif.py",
                 "test_requirements.py", "test_trace.py", "test_course_editions.py"}
 EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
+#: the longest modules of the late tier, first in the collection (in this order):
+#: --dist loadscope hands modules to the workers in collection order, so a long
+#: one collected last keeps one worker busy after the other has finished (a
+#: fresh clone's late tier: test_rebuild 630 s, the browser's page check 280 s,
+#: test_book 160 s, the rest 20-55 s each)
+LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_book.py")
 
 
 def pytest_configure(config):
@@ -78,6 +84,9 @@ def pytest_collection_modifyitems(config, items):
                 item.add_marker(pytest.mark.slow)
             if path.name in BOOK_MODULES:
                 item.add_marker(pytest.mark.book)
+    # a stable sort: every module's tests stay together and in their order
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(Path(str(item.fspath)).name, len(rank)))
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -288,8 +288,14 @@ class Batch:
             for a, b, sup in self.chunks:
                 g[a:b], u[a:b] = sup.value(scale)
         else:       # a row at zero (the first cuts): its normals are not C's
-            for a, b, _ in self.chunks:
-                g[a:b], u[a:b], _ = support(self.E[:, a:b] * scale[:, None, None])
+            # an axis scaled to zero adds nothing to any sum (|0·Cₐ·u| = 0): the
+            # support is that of the other axes alone (all zero: 0, with u = (1, 0))
+            live = scale > 0
+            if not live.any():
+                g[:], u[:] = 0.0, (1.0, 0.0)
+            else:
+                for a, b, _ in self.chunks:
+                    g[a:b], u[a:b], _ = support(self.E[live, a:b] * scale[live][:, None, None])
         return g + z * self.r, u
 
     def worst(self, x: np.ndarray, z: float, k: int = 1):

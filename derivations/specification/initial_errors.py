@@ -134,8 +134,13 @@ def _earth_response(flight, p, dt, t, V, hd, roll, events):
     w_in, w_c = Om + rho, 2 * Om + rho
     n = len(t)
     args = np.stack([hm, rm, an, np.full(n - 1, p.gravity), ae, *w_in, *w_c])
-    # distinct steps only (straight legs repeat), all matrix exponentials at once
-    uniq, inv = np.unique(np.round(args.T, 12), axis=0, return_inverse=True)
+    # one matrix exponential per run of equal steps (a straight leg or a steady
+    # turn's rates repeat from step to step), all at once: a run starts where a
+    # step differs from the one before it (a linear pass, where sorting the
+    # rows to find the distinct ones cost more than the exponentials)
+    key = np.round(args.T, 12)
+    new = np.concatenate([[True], np.any(key[1:] != key[:-1], axis=1)])
+    uniq, inv = key[new], np.cumsum(new) - 1
     F = fn(*uniq.T, p.gravity, p.radius, 1.0, 1.0)
     Phi = expm(F * dt)
     x = np.zeros((n, 7, 3))
@@ -195,16 +200,19 @@ def rows(flight: Flight, p: Parameters, dt: float = DT) -> dict:
     verdict each ask it of all the envelope's flights: the responses of
     :func:`envelope.flights` are computed once per parameter set and kept in the
     process and on disk (the derivation cache), keyed by what they depend on (the
-    envelope's fields, not δr or the margin); any other flight (a refinement's) is
-    kept in the process. The arrays are shared: read them, do not write them.
+    envelope's fields, not δr or the margin); any other flight (a refinement's), or
+    a flight on another step (:data:`envelope.FINE_DT`, asked of the governing
+    flights only), is computed alone and kept in the process. The arrays are shared: read them, do not write them.
     """
     import dataclasses
 
     from . import envelope as E
     unit = dataclasses.replace(E.without_unread(p), delta_r=1.0, margin=0.0, source="")
-    bundle = _envelope_rows(unit, float(dt))
-    if flight in bundle:
-        return bundle[flight]
+    if float(dt) == E.DT:           # the envelope's grid: every flight is asked
+        bundle = _envelope_rows(unit, float(dt))
+        if flight in bundle:
+            return bundle[flight]
+    # another step (FINE_DT: a governing flight's last look) is asked of a few flights
     return _rows(flight, unit, float(dt))
 
 
