@@ -22,21 +22,32 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: book test test-early test-late env sysdeps notebooks codegen bench pdf clean trace-tests edition student student-html instructor course-editions
+.PHONY: bytecode book test test-early test-late env sysdeps notebooks codegen bench pdf clean trace-tests edition student student-html instructor course-editions
 
 env: $(STAMP)
 
 # The exact pins go in with uv (Astral's installer, itself pinned here: it
-# fetches and unpacks the wheels in parallel and compiles no bytecode up front,
-# about 10 s against pip's 80 s on a fresh machine); pip installs uv, and is
-# the fallback if uv cannot run. Either way the venv holds requirements.txt.
+# fetches and unpacks the wheels in parallel, about 17 s against pip's 80 s on a
+# fresh machine); pip installs uv, and is the fallback if uv cannot run. Either
+# way the venv holds requirements.txt, compiled to bytecode at install: uv
+# compiles none unless asked (--compile-bytecode), and where the environment sets
+# PYTHONDONTWRITEBYTECODE (this machine does) no import writes any either, so
+# every process of make test (each kernel, each command-line call, each Sphinx
+# build) compiled SymPy, SciPy, Matplotlib and pandas again from source: 5.8 s
+# for their import against 1.5 s compiled (benchmarks/bench_bytecode.py).
 UV_PIN := uv==0.13.15
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check $(UV_PIN) && \
-	  $(BIN)/uv pip install --quiet --native-tls --python $(BIN)/python -r requirements.txt || \
+	  $(BIN)/uv pip install --quiet --native-tls --compile-bytecode --python $(BIN)/python -r requirements.txt || \
 	  $(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	rm -f $(VENV)/.installed-* && touch $@
+
+## bytecode: the package's own modules compiled (an editable install: its
+## sources are imported from derivations/, where no import writes bytecode when
+## PYTHONDONTWRITEBYTECODE is set); a second run compiles only what changed
+bytecode: $(STAMP)
+	$(BIN)/python -m compileall -q -j 0 derivations
 
 ## trace-tests: run the tests the verification objects link to
 ## (derivations/book/requirements.py: TESTS) to JUnit XML, before the book
@@ -98,7 +109,7 @@ JUNIT_DIR := _build/junit
 test:
 	@mkdir -p $(JUNIT_DIR); \
 	bash tools/install_system_deps.sh > $(JUNIT_DIR)/sysdeps.log 2>&1 & sysdeps=$$!; \
-	$(MAKE) --no-print-directory env || exit 1; \
+	$(MAKE) --no-print-directory env bytecode || exit 1; \
 	$(MAKE) --no-print-directory test-early > $(JUNIT_DIR)/early.log 2>&1 & early=$$!; \
 	$(MAKE) --no-print-directory book pdf student-html; built=$$?; \
 	wait $$sysdeps || { cat $(JUNIT_DIR)/sysdeps.log; built=1; }; \
@@ -116,7 +127,7 @@ test-early: $(STAMP)
 
 ## test-late: the tests that read the built book and the PDF, and nbval (strict)
 test-late: $(STAMP)
-	$(PYTEST) -n $(TEST_WORKERS) --dist loadscope -m book --junitxml=$(JUNIT_DIR)/late.xml \
+	$(PYTEST) -n $(TEST_WORKERS) --dist loadscope --no-loadscope-reorder -m book --junitxml=$(JUNIT_DIR)/late.xml \
 	  tests notebooks --nbval --nbval-sanitize-with tests/nbval_sanitize.cfg
 
 ## notebooks: re-execute the notebooks in place (refresh their stored outputs)
@@ -138,6 +149,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_aided.py
 	$(BIN)/python benchmarks/bench_cli.py
 	$(BIN)/python benchmarks/bench_blas_threads.py
+	$(BIN)/python benchmarks/bench_bytecode.py
 
 ## edition: release an edition: editions/edition-N.json of HEAD (see README)
 edition: $(STAMP)
