@@ -28,6 +28,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+import second_file  # noqa: E402  (tests/second_file.py: test_book's second parameter file)
 THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 CHILD = """
 import pickle, sys
@@ -59,8 +61,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--busy", type=int, default=2, help="CPU-bound processes beside the run")
     args = ap.parse_args()
-    text = (ROOT / "parameters.yml").read_text(encoding="utf-8")
-    second = text.replace('delta_r: "2 nmi"', 'delta_r: "4 nmi"').replace('bank: "30 deg"', 'bank: "45 deg"')
+    second = second_file.text(ROOT)
     print(f"load before: {load()} (cores: {os.cpu_count()})")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

@@ -18,6 +18,7 @@ from nbclient import NotebookClient
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 import check_html  # noqa: E402
+import second_file  # noqa: E402  (tests/second_file.py, beside this module)
 
 ROOT = Path(__file__).resolve().parent.parent
 HTML = ROOT / "_build" / "html"
@@ -115,9 +116,7 @@ def _glued(nb, key):
 def test_a_changed_parameter_file_changes_the_specification(tmp_path):
     """Execute the specification chapter with a second parameter file."""
     second = tmp_path / "second.yml"
-    text = (ROOT / "parameters.yml").read_text(encoding="utf-8")
-    second.write_text(text.replace('delta_r: "2 nmi"', 'delta_r: "4 nmi"')
-                          .replace('bank: "30 deg"', 'bank: "45 deg"'))
+    second.write_text(second_file.text(ROOT), encoding="utf-8")
     runs = {}
     for label, env_file in (("default", None), ("second", second)):
         nb = nbformat.read(ROOT / "notebooks" / "07_specification.ipynb", as_version=4)

@@ -204,7 +204,7 @@ def _refused_unverified(data, path, out, err):
     key = err.split("exceeds δr: ", 1)[1].split(" ", 1)[0]
     assert key in spec.ROW_KEYS, err
     assert E.governing_flight(key, p).in_turn, err
-    assert abs(p.gravity / tr._gravity(p.latitude, p.altitude) - 1) > 0.01, err
+    assert abs(p.gravity / tr.gravity(p.latitude, p.altitude) - 1) > 0.01, err
 
 
 # each example runs the envelope search, the joint budget and the strapdown

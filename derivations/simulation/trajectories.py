@@ -47,7 +47,7 @@ from ..common.cache import disk_cache
 # at one point (:func:`_earth_at`, cached on disk)
 
 __all__ = [
-    "Trajectory", "Segment", "straight", "turn", "turn_ramps", "least_turn", "speed_change",
+    "Trajectory", "Segment", "gravity", "straight", "turn", "turn_ramps", "least_turn", "speed_change",
     "concatenate", "sample", "grid_size", "straight_level_flight", "heading_turn_flight",
     "speed_change_flight", "schuler_period",
 ]
@@ -129,7 +129,9 @@ def _earth_disk(latitude: float, altitude: float) -> tuple:
     return g, float(rn), float(re)
 
 
-def _gravity(latitude: float, altitude: float) -> float:
+def gravity(latitude: float, altitude: float) -> float:
+    """pyins' WGS 84 gravity [m/s²] at ``latitude`` [rad] and ``altitude`` [m]: the
+    strapdown simulation's (the linear model takes the parameter file's g)."""
     return _earth_at(latitude, altitude)[0]
 
 
@@ -382,7 +384,7 @@ def heading_turn_flight(delta_psi: float = np.pi, bank: float = np.deg2rad(30.0)
     after the turn (the default 45 min after covers the Schuler peak at T_S/2).
     Turn rate uses the pyins gravity at the initial latitude and altitude.
     """
-    g = _gravity(latitude, altitude)
+    g = gravity(latitude, altitude)
     segs = [straight(t_before), turn(delta_psi, bank, roll_rate, speed, g),
             straight(t_after)]
     return concatenate(segs, speed, altitude, latitude, dt, longitude, heading)
@@ -414,4 +416,4 @@ def schuler_period(latitude: float, altitude: float, direction: str = "mean"
     """
     _, rn, re = _earth_at(latitude, altitude)
     R = {"north": rn, "east": re, "mean": np.sqrt(rn * re)}[direction]
-    return float(2 * np.pi * np.sqrt(R / _gravity(latitude, altitude)))
+    return float(2 * np.pi * np.sqrt(R / gravity(latitude, altitude)))

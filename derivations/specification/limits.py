@@ -96,7 +96,7 @@ def flight_durations(p: Parameters):
     """(180° turn, speed change, Schuler period) durations [s] as pyins flies them;
     the turn is None if it cannot be flown at this bank, roll rate and speed."""
     from ..simulation import trajectories as tr
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     try:
         turn = tr.turn(math.pi, p.bank, p.roll_rate, p.speed, g).duration
     except ValueError:

@@ -746,8 +746,8 @@ def check_envelope(p: Parameters) -> None:
     silently ignored.
     """
     if p.turns:
-        from ..simulation.trajectories import turn_ramps
-        ramps = turn_ramps(p.bank, p.roll_rate, p.speed_min, p.gravity)
+        from ..simulation.trajectories import least_turn
+        ramps = least_turn(p.bank, p.roll_rate, p.speed_min, p.gravity)   # a whole turn: both ramps
         if abs(p.turn_angle) < ramps:
             raise ParameterError(
                 f"manoeuvres.turn_angle: a {math.degrees(abs(p.turn_angle)):g} deg turn cannot be flown at "
@@ -935,8 +935,8 @@ def aided_layout(p: "Parameters") -> tuple[float, int, float]:
             raise ParameterError("aided.loss: turn needs aided.flown: turns (a straight aided "
                                  "phase has no turn to lose GNSS in)")
         return a.duration, 0, 0.0
-    from ..simulation.trajectories import turn, turn_ramps
-    ramps = turn_ramps(a.bank, p.roll_rate, p.speed, p.gravity)
+    from ..simulation.trajectories import least_turn, turn
+    ramps = least_turn(a.bank, p.roll_rate, p.speed, p.gravity)        # a whole turn: both ramps
     if a.turn_angle < ramps:
         raise ParameterError(
             f"aided.turn_angle: a {math.degrees(a.turn_angle):g} deg turn cannot be flown at bank "

@@ -90,7 +90,7 @@ def trajectory(p: Parameters, flight: str, dt: float = DEFAULT_DT):
     from ..simulation import trajectories as tr
     from . import envelope as E
     f = FLIGHTS[flight].flight(p)
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     segs = E.segments(f, p, g)
     if f.manoeuvres:
         ts = max(tr.schuler_period(p.latitude, p.altitude, d) for d in ("north", "east"))
@@ -112,7 +112,7 @@ def window(p: Parameters, flight: str, dt: float = DEFAULT_DT) -> tuple:
     f = FLIGHTS[flight].flight(p)
     if not f.manoeuvres:
         return 0.0, min(p.outage, float(tr.grid_size([tr.straight(p.outage)], dt) - 1) * dt)
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     ts = max(tr.schuler_period(p.latitude, p.altitude, d) for d in ("north", "east"))
     segs = E.segments(f, p, g) + [tr.straight(ts / 2 + MARGIN + 30.0)]
     events = tr.sample(segs, f.speed, dt, samples=1)[4]

@@ -363,7 +363,7 @@ GOVERNING_BAND = (0.90, 1.00)
 def _flight_trajectory(flight, p: Parameters, dt: float):
     from ..simulation import trajectories as tr
     from ..specification import envelope as E
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     ts = max(tr.schuler_period(p.latitude, p.altitude, d) for d in ("north", "east"))
     segs = E.segments(flight, p, g)
     d = sum(s.duration for s in segs)

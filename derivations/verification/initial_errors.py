@@ -73,7 +73,7 @@ def _check(p):
     from ..simulation import strapdown as sd
     from ..simulation import trajectories as tr
     out = []
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     for name, f in flights(p).items():
         book = IE.response(f, p)
         earth = IE.response(f, p, earth=True)

@@ -267,7 +267,7 @@ def _joint_disk_impl(p, runs, dt, seed, confidence, check_every):
     lim = budget.bounds(p, horizon="outage")
     jc = checks.joint_check(p, horizon="outage")
     f = a.governing
-    g = tr._gravity(p.latitude, p.altitude)
+    g = tr.gravity(p.latitude, p.altitude)
     segs = E.segments(f, p, g)
     d = sum(s.duration for s in segs)
     segs = segs + [tr.straight(max(0.0, p.outage - d) + 2 * dt)]
