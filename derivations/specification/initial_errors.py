@@ -134,10 +134,11 @@ def _earth_response(flight, p, dt, t, V, hd, roll, events):
     w_in, w_c = Om + rho, 2 * Om + rho
     n = len(t)
     args = np.stack([hm, rm, an, np.full(n - 1, p.gravity), ae, *w_in, *w_c])
-    # one matrix exponential per run of equal steps (a straight leg or a steady
-    # turn's rates repeat from step to step), all at once: a run starts where a
-    # step differs from the one before it (a linear pass, where sorting the
-    # rows to find the distinct ones cost more than the exponentials)
+    # one matrix exponential per run of equal steps (a straight leg's steps
+    # repeat; in a turn the heading moves every step), all at once: a run starts
+    # where a step differs from the one before it (a linear pass: sorting the
+    # rows to find the distinct ones cost more than the exponentials). The
+    # exponentials are those of the distinct rows, the same to the bit.
     key = np.round(args.T, 12)
     new = np.concatenate([[True], np.any(key[1:] != key[:-1], axis=1)])
     uniq, inv = key[new], np.cumsum(new) - 1
@@ -202,7 +203,8 @@ def rows(flight: Flight, p: Parameters, dt: float = DT) -> dict:
     process and on disk (the derivation cache), keyed by what they depend on (the
     envelope's fields, not δr or the margin); any other flight (a refinement's), or
     a flight on another step (:data:`envelope.FINE_DT`, asked of the governing
-    flights only), is computed alone and kept in the process. The arrays are shared: read them, do not write them.
+    flights only), is computed alone and kept in the process. The arrays are
+    shared: read them, do not write them.
     """
     import dataclasses
 
