@@ -60,9 +60,12 @@ trace-tests: $(STAMP)
 	  $$($(BIN)/python -m derivations.book.trace --node-ids) || test $$? -eq 1
 
 ## book: execute every notebook and write the HTML to _build/html (Graphviz
-## draws the needflow diagram: the one Debian package the HTML needs)
+## draws the needflow diagram: the one Debian package the HTML needs); the
+## course page's derivations are computed first in a process of their own
+## (derivations/book/course.py: warm), which the build then reads from the cache
 book: $(STAMP) trace-tests
 	bash tools/install_system_deps.sh --book-only
+	$(BIN)/python -m derivations.book.course --warm
 	$(BIN)/jupyter-book build . --builder html $(JB_FLAGS)
 
 ## sysdeps: Debian packages for the PDF (TeX Live, fonts) and the browser test (chromium)

@@ -452,3 +452,31 @@ def slides_html(docname: str, course: Course | None = None, static: str = "../_s
                      + "".join(f"<li>{html.escape(m)}</li>" for m in ch.misconceptions)
                      + "</ul></section>")
     return SLIDE_PAGE.format(title=html.escape(title), static=static, slides="\n".join(parts))
+
+
+def warm() -> None:
+    """Compute every key result of :data:`RESULTS` once, in this process: the
+    derivations under them (the ψ-angle rates, the discrete Kalman model, the
+    Rayleigh factor) go to the derivation cache (:mod:`derivations.common.cache`),
+    where the book's Sphinx process reads them. ``make book`` runs this before the
+    build (``python -m derivations.book.course --warm``): in two fresh-clone
+    builds the Sphinx process spent minutes in SymPy's factorisation (Wang's
+    algorithm) inside :func:`derivations.theory.kalman.discrete_model`, which takes
+    4-5 s in a process of its own (not understood; see the closing note of that
+    stop)."""
+    for name in RESULTS:
+        result(name)
+
+
+def main(argv=None) -> int:
+    import sys
+    argv = sys.argv[1:] if argv is None else argv
+    if argv != ["--warm"]:
+        print("usage: python -m derivations.book.course --warm", file=sys.stderr)
+        return 2
+    warm()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
