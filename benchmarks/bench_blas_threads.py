@@ -30,6 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import second_file  # noqa: E402  (tests/second_file.py: test_book's second parameter file)
+from bench_ci import load  # noqa: E402  (the load average, as bench_ci prints it)
 THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 CHILD = """
 import pickle, sys
@@ -39,10 +40,6 @@ out = (spec.table(P), budget.allocate(P), budget.bounds(P))
 with open(sys.argv[1], "wb") as f:
     pickle.dump(out, f)
 """
-
-
-def load() -> str:
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def timed(env, out: Path, busy: int) -> float:

@@ -30,6 +30,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_ci import load  # the load average, as bench_ci prints it
+
 ROOT = Path(__file__).resolve().parent.parent
 IMPORTS = "import sympy, scipy.integrate, matplotlib.pyplot, pandas, pyins, derivations.cli"
 
@@ -45,7 +47,7 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
     env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-    print(f"load before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (cores: {os.cpu_count()})")
+    print(f"load before: {load()} (cores: {os.cpu_count()})")
     print(f"imports: {IMPORTS[len('import '):]}")
     with tempfile.TemporaryDirectory() as empty:
         runs = {"compiled (make env)": [], "from source (no bytecode)": []}

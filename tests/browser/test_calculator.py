@@ -267,7 +267,7 @@ def _goto(pg, query: str):
 
 def test_the_address_holds_the_inputs_and_restores_them(page):
     base = _base(page)
-    assert _query(_address(page)) == {}                     # the file's values: nothing to write
+    assert _query(_address(page)) == {}               # the file's values: nothing to write
     # a shared address: δr in nmi, the bank, the horizon and the plot's parameter
     horizon = next(h for h in params.HORIZONS if h != page.locator("div.spec-calculator").get_attribute("data-horizon"))
     _goto(page, f"delta_r=4&delta_r_unit=nmi&bank=45&horizon={horizon}&plot=bank&highlight=drift")
@@ -314,7 +314,7 @@ def test_an_address_that_cannot_be_read_is_named_and_the_table_is_the_files(page
         shown = message.text_content()
         assert all(w in shown for w in words), (query, shown, words)
         assert _rows(page) == default_rows, query     # the parameter file's table
-        assert _address(page).endswith("?" + query)         # the address is not rewritten
+        assert _address(page).endswith("?" + query)   # the address is not rewritten
         # the link is the table shown: the parameter file's values (no query)
         assert "?" not in page.locator("div.spec-calculator a.calc-link").get_attribute("href"), query
     # choosing a unit mends the address's unknown one
