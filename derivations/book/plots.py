@@ -235,3 +235,17 @@ def kalman_lesson(run, labels=None):
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def mechanisation_vs_pyins(case: dict):
+    """|δp| against time of one flight of
+    :func:`derivations.simulation.mechanisation.against_pyins`: pyins (a wide grey
+    line) and the book's navigator (dashed over it)."""
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    ax.plot(case["time"] / 60, case["pyins"] / 1e3, lw=3, color="0.7", label="pyins")
+    ax.plot(case["time"] / 60, case["mine"] / 1e3, lw=1.2, ls="--", color="tab:blue",
+            label="this navigator")
+    ax.set(xlabel="time after the loss of GNSS [min]", ylabel="|δp| [km]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -46,9 +46,11 @@ import pandas as pd
 from pyins import earth, transform
 from pyins.util import ACCEL_COLS, GYRO_COLS, LLA_COLS, RPH_COLS, VEL_COLS
 
+from ..common.cache import disk_cache
+
 __all__ = ["CONING", "ROTATION", "SCULLING", "quat_multiply", "quat_from_rotvec",
            "quat_from_dcm", "dcm_from_quat", "coning", "sculling", "integrate", "run",
-           "position_error"]
+           "position_error", "AGAINST_PYINS_CASES", "against_pyins", "rotation_compensation_effect"]
 
 #: two-sample coning coefficient: φ = Δθ + CONING·Δθ_{k−1} × Δθ_k
 CONING = 1.0 / 12.0
@@ -224,3 +226,78 @@ def position_error(trajectory, components=(), level_at_start: bool = True) -> pd
     lla = run(trajectory, components, level_at_start)[LLA_COLS].to_numpy()
     dr = transform.compute_lla_difference(lla, trajectory.cache[key])[:, :2]
     return pd.DataFrame(dr, index=pd.Index(trajectory.time, name="time"), columns=["north", "east"])
+
+
+# --------------------------------------------------------------------------
+# this navigator against pyins, on the book's flights (the chapter's table
+# and figures; cached: the navigator is written to be read, not to be fast)
+# --------------------------------------------------------------------------
+
+MICRO_G = 9.80665e-6
+#: (flight, row of the paper's tables whose manoeuvre it flies, the error injected
+#: as :func:`derivations.simulation.strapdown.simulate_errors` takes it, its label)
+AGAINST_PYINS_CASES = (
+    ("straight flight", 1, ("gyro", "bias", 1, 0.05 * np.pi / 180 / 3600), "gyro drift 0.05 °/h (y)"),
+    ("180° heading turn", 2, ("accel", "bias", 0, 100 * MICRO_G), "accelerometer bias 100 µg (x)"),
+    ("speed change", 5, ("accel", "scale", 0, 1e-4), "accelerometer scale factor 100 ppm (x)"),
+)
+
+
+@disk_cache
+def against_pyins(speed: float, bank: float, delta_v: float, outage: float, altitude: float,
+                  latitude: float, dt: float = 0.5) -> list[dict]:
+    """Each flight of :data:`AGAINST_PYINS_CASES` flown by this navigator and by
+    pyins (speed [m/s], bank [rad], speed change [m/s], outage [s], altitude [m],
+    latitude [rad], step [s]; :func:`derivations.simulation.strapdown.row_trajectory`).
+
+    Per flight, a dict: ``flight``, ``label``; ``free`` [m], the largest horizontal
+    distance between the two error-free runs; ``peak`` [m], the largest |δp| of
+    pyins with the error injected; ``diff`` [m], the largest distance between
+    the two navigators' δp; ``time`` [s] and ``pyins``, ``mine`` (|δp| [m] at each
+    time). Cached on disk by its arguments."""
+    from pyins.strapdown import Integrator, compute_increments_from_imu
+
+    from . import strapdown as sd
+    out = []
+    for name, row, comp, label in AGAINST_PYINS_CASES:
+        traj = sd.row_trajectory(row, speed=speed, bank=bank, delta_v=delta_v, outage=outage,
+                                 altitude=altitude, latitude=latitude, dt=dt)
+        T, imu = sd.ideal_imu(traj)
+        mine = integrate(imu, T.iloc[0])[LLA_COLS].to_numpy()
+        theirs = Integrator(T.iloc[0].copy(), with_altitude=False).integrate(
+            compute_increments_from_imu(imu, "increment"))[LLA_COLS].to_numpy()
+        free = float(np.max(np.abs(transform.compute_lla_difference(mine, theirs)[:, :2])))
+        e_mine = position_error(traj, [comp]).to_numpy()
+        e_pyins = sd.simulate_errors(traj, [comp]).to_numpy()
+        out.append({"flight": name, "label": label, "free": free,
+                    "peak": float(np.max(np.hypot(*e_pyins.T))),
+                    "diff": float(np.max(np.hypot(*(e_mine - e_pyins).T))),
+                    "time": np.asarray(traj.time), "pyins": np.hypot(*e_pyins.T),
+                    "mine": np.hypot(*e_mine.T)})
+    return out
+
+
+@disk_cache
+def rotation_compensation_effect(speed: float, bank: float, altitude: float, latitude: float,
+                                 dt: float = 0.5) -> tuple[float, float]:
+    """The largest horizontal distance [m] from the truth of this navigator's
+    error-free run on the heading turn of row 2 (speed [m/s], bank [rad],
+    altitude [m], latitude [rad], step [s]): with the rotation compensation
+    (:data:`ROTATION`) and without it. Cached on disk by its arguments."""
+    global ROTATION
+    from . import strapdown as sd
+    traj = sd.row_trajectory(2, speed=speed, bank=bank, altitude=altitude, latitude=latitude, dt=dt)
+    T, imu = sd.ideal_imu(traj)
+    truth = T[LLA_COLS].to_numpy()
+
+    def worst(run_):
+        d = transform.compute_lla_difference(run_[LLA_COLS].to_numpy(), truth)[:, :2]
+        return float(np.max(np.hypot(*d.T)))
+    full = worst(integrate(imu, T.iloc[0]))
+    saved = ROTATION
+    try:
+        ROTATION = 0.0
+        no_rot = worst(integrate(imu, T.iloc[0]))
+    finally:
+        ROTATION = saved
+    return full, no_rot

@@ -18,12 +18,14 @@ It is not a verdict: it has no random rows and no reading; the command line's
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
+from ..common.cache import disk_cache
 from . import spec
 from .params import Parameters
 
@@ -269,8 +271,15 @@ def simulate(figures: dict, p: Parameters, flight: str, dt: float = DEFAULT_DT,
     maximise the peak of the superposed single-component runs (for each time,
     the largest vertex of the zonotope Σ ±cᵢ(t), found over a grid of
     directions); then one run with all components injected at once with those
-    signs gives the reported peak.
+    signs gives the reported peak. Cached on disk by the figures and the
+    parameter values.
     """
+    figs = {k: figures[k] for k in sorted(figures)}
+    return _simulate_disk(figs, dataclasses.replace(p, source=""), flight, float(dt), int(angles))
+
+
+@disk_cache
+def _simulate_disk(figures: dict, p: Parameters, flight: str, dt: float, angles: int) -> Simulated:
     import warnings
 
     from ..simulation import strapdown as sd

@@ -240,13 +240,15 @@ def compile_matrix(M: sp.Matrix):
     return f
 
 
+@disk_cache
 def book_channel_check() -> bool:
     """With ω_in = ω_c = 0, level flight f_n = (0, g, 0), heading 0, no bank: the
     north channel is the book's ψ-form (3)-(4), δr̈_N = −(g/R)·δr_N − g·ψ₁ + δa_N,
     ψ̇₁ = δω₁, with ψ₁ = −ψ_E and δω₁ = b_ωZ (the gyro about E1 is body Z); the
     east channel the same with ψ₂ = ψ_N and δω₂ = −b_ωX. Compared with
     :func:`derivations.theory.channel.kinematic_model` through its ψ-form
-    (:func:`derivations.specification.envelope.psi_form_check` substitutes it)."""
+    (:func:`derivations.specification.envelope.psi_form_check` substitutes it).
+    Cached on disk."""
     x = rates()
     zero = {**{S.w_in[i]: 0 for i in _LEVEL}, **{S.w_cor[i]: 0 for i in _LEVEL},
             S.f_lvl["N"]: 0, S.f_lvl["U"]: S.g, S.f_lvl["E"]: 0, psi: 0, phi: 0}
@@ -268,6 +270,7 @@ def book_channel_check() -> bool:
     return all(ok)
 
 
+@disk_cache
 def display_rates():
     """The derived rates of the velocity and attitude errors in the level frame, for display.
 
@@ -276,6 +279,7 @@ def display_rates():
     and the trigonometry of C cancels (simplified by SymPy): the rates then read
     componentwise as −ψ×f + δa − ω_c×δv − (g/R)·δr and −ω_in×ψ − δω.
     Returns ``[(lhs LaTeX, rhs), ...]`` for δv̇_N, δv̇_E, ψ̇_N, ψ̇_U, ψ̇_E.
+    Cached on disk (the simplification takes seconds).
     """
     att, dw = attitude_rate()
     (vn, ve), df = velocity_rate()

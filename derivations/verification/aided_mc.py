@@ -418,14 +418,20 @@ def pyins_feedback_agreement(imu: AD.IMUModel, p: Parameters, seconds: float = 1
     largest difference of the two navigation solutions at the GNSS epochs, each
     divided by the covariance analysis's σ there: ``{"heading", "velocity",
     "position"}`` (dimensionless), and the two filters' heading σ at the end
-    ``{"heading_sigma_pyins", "heading_sigma_lean"}`` [rad].
+    ``{"heading_sigma_pyins", "heading_sigma_lean"}`` [rad]. Cached on disk by
+    the values (not the file name).
     """
+    a = require_aided(p)
+    return _agreement_disk(imu, dataclasses.replace(p, source="", aided=a), float(seconds), int(seed))
+
+
+@disk_cache
+def _agreement_disk(imu: AD.IMUModel, q: Parameters, seconds: float, seed: int) -> dict:
     from pyins import filters, measurements, transform
     from pyins.util import LLA_COLS, RPH_COLS, VEL_COLS
 
     from ..simulation import pyins_jit  # noqa: F401  (pyins' strapdown loop compiled once per machine)
-    a = require_aided(p)
-    q = dataclasses.replace(p, source="", aided=a)
+    a = q.aided
     interval = 1.0 / a.update_rate
     loss = math.floor(seconds / interval + 1e-9) * interval
     with warnings.catch_warnings():

@@ -43,6 +43,7 @@ simulation calls, so the command line's JSON and the notebooks stay clean.
 """
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
@@ -227,6 +228,7 @@ def _window(key, p, traj):
 
 
 @lru_cache(maxsize=64)
+@disk_cache
 def _strapdown(key, p, dt, bound, delta_psi):
     from ..simulation import strapdown as sd
     row = STRAPDOWN_ROW[key]
@@ -264,10 +266,11 @@ def strapdown_check(key: str, p: Parameters, dt: float = DEFAULT_DT,
     dV and outage, and the table's **180° turn** (``delta_psi``) regardless of
     ``p.turn_angle``. Returns :class:`StrapdownCheck` (``ratio`` = peak/δr of
     the combined run over the bound's window, its time and the series).
-    Results are cached per (key, parameters, dt, bound) within the process.
+    Results are cached per (key, parameter values, dt, bound, turn) within the
+    process and on disk.
     """
     b = spec.single_bound(key, p) if bound is None else float(bound)
-    return _strapdown(key, p, float(dt), b, float(delta_psi))
+    return _strapdown(key, dataclasses.replace(p, source=""), float(dt), b, float(delta_psi))
 
 
 # --------------------------------------------------------------------------
