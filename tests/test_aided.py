@@ -266,6 +266,26 @@ def test_the_attitude_errors_from_matrices_recover_a_known_rotation():
     assert abs(psi[0, 0]) < 1e-4 * DEG and abs(psi[0, 2]) < 1e-4 * DEG
 
 
+def test_the_runs_update_is_pyins_kalman_correct_to_the_bit():
+    """A run applies each epoch's gain, taken once from pyins' kalman.correct, as
+    x + K (z − H x): the state pyins' correct returns, bit for bit, for any x and z."""
+    from pyins import kalman
+
+    from derivations.verification import aided_mc as MC
+    rng = np.random.default_rng(7)
+    for n, m in ((15, 2), (15, 3), (9, 2)):
+        A = rng.normal(size=(n, n))
+        P = A @ A.T + n * np.eye(n)
+        H = rng.normal(size=(m, n))
+        R = np.diag(rng.uniform(0.5, 4.0, m))
+        K = MC._gain(P, H, R)
+        for _ in range(5):
+            x, z = rng.normal(size=n), rng.normal(size=m) * 10
+            assert np.array_equal(x + K @ (z - H @ x), kalman.correct(x, P, z, H, R)[0])
+    # and the gain is not vacuous: a different covariance gives another one
+    assert not np.array_equal(MC._gain(2 * P, H, R), K)
+
+
 def test_the_array_correction_is_pyins_correct_pva():
     import pandas as pd
     from pyins import transform

@@ -38,6 +38,10 @@ covariance is propagated along the true trajectory instead of the estimated
 one (the gains are then the same in every run; the two differ by terms of the
 order of the navigation error). :func:`pyins_feedback_agreement` runs pyins'
 ``run_feedback_filter`` on the same data and shows the difference is small.
+Because the gains are the same in every run, each epoch's are taken once from
+:func:`pyins.kalman.correct` (:func:`_gain`) and a run applies pyins' update
+x + K (z − H x) with them: the numbers of calling ``correct`` in every run, to the
+bit, in half the time.
 
 The band
 --------
@@ -92,8 +96,21 @@ class _Scenario:
     epoch_index: np.ndarray      # index of each epoch in truth
     priors: list                 # P⁻ at each epoch
     H: list                      # (H_pos, H_vel) at each epoch
+    gains: list                  # (K_pos, K_vel) at each epoch: pyins' gains (see _gain)
     loss_index: int
     loss_time: float
+
+
+def _gain(P, H, R):
+    """The Kalman gain K of :func:`pyins.kalman.correct` for (P, H, R), taken from
+    pyins itself: the correction of a unit innovation from x = 0 is K's column
+    (K @ e_i and 0 + K @ e_i are exact). The gain does not depend on the data, so
+    each run applies pyins' update x + K (z − H x) with it instead of calling
+    ``correct``, which refactors the same S = H P Hᵀ + R in every run: the same
+    numbers to the bit (tests/test_aided.py)."""
+    from pyins import kalman
+    x0 = np.zeros(len(P))
+    return np.column_stack([kalman.correct(x0, P, e, H, R)[0] for e in np.eye(len(R))])
 
 
 def _scenario(imu: AD.IMUModel, p: Parameters, outage: float, loss_time: float) -> _Scenario:
@@ -118,7 +135,7 @@ def _scenario(imu: AD.IMUModel, p: Parameters, outage: float, loss_time: float) 
     P = filters._initialize_covariance(pva0, a.position_accuracy, a.velocity_accuracy,
                                        a.initial_tilt_accuracy * deg, a.initial_heading_accuracy * deg,
                                        em, gm, am)
-    priors, Hs = [], []
+    priors, Hs, gains = [], [], []
     n_ins = em.n_states
     prev = 0
     Rp = a.position_accuracy ** 2 * np.eye(2)
@@ -135,14 +152,18 @@ def _scenario(imu: AD.IMUModel, p: Parameters, outage: float, loss_time: float) 
         Hv = np.zeros((2, len(P)))
         Hv[:, :n_ins] = em.ned_velocity_error_jacobian(pva)
         Hs.append((Hp, Hv))
-        # the posterior (data-independent): the same sequential corrections as a run
+        # the posterior (data-independent): the same sequential corrections as a run,
+        # and the gains a run applies
         from pyins import kalman
         x = np.zeros(len(P))
+        Kp = _gain(P, Hp, Rp)
         x, P, _ = kalman.correct(x, P, np.zeros(2), Hp, Rp)
+        Kv = _gain(P, Hv, Rv)
         x, P, _ = kalman.correct(x, P, np.zeros(2), Hv, Rv)
+        gains.append((Kp, Kv))
         prev = k
     li = int(np.searchsorted(tindex, loss_time - 1e-9))
-    return _Scenario(truth, ideal, epochs, idx, priors, Hs, li, float(tindex[li]))
+    return _Scenario(truth, ideal, epochs, idx, priors, Hs, gains, li, float(tindex[li]))
 
 
 def _correct(em, lla, vel, mat, x_ins):
@@ -211,7 +232,7 @@ def _filter(sc: _Scenario, imu: AD.IMUModel, p: Parameters, d: dict) -> dict:
     """The lean feedback filter over one run's data: the navigation solution at
     every sample (lla, NED velocity, body-to-NED matrix) and the bias estimates
     (pyins body axes); GNSS is used up to the loss, then the INS runs free."""
-    from pyins import kalman, transform
+    from pyins import transform
     from pyins.error_model import InsErrorModel
 
     from ..simulation.pyins_jit import use_cached_integrate
@@ -255,14 +276,15 @@ def _filter(sc: _Scenario, imu: AD.IMUModel, p: Parameters, d: dict) -> dict:
         if j >= len(sc.epoch_index) or k > sc.loss_index:
             prev = k
             continue
-        # GNSS at this epoch: pyins' sequential corrections from x = 0 (feedback form)
-        P = sc.priors[j]
+        # GNSS at this epoch: pyins' sequential corrections from x = 0 (feedback form),
+        # with the epoch's gains (pyins' kalman.correct: x + K (z − H x))
         Hp, Hv = sc.H[j]
-        x = np.zeros(len(P))
+        Kp, Kv = sc.gains[j]
+        x = np.zeros(Kp.shape[0])
         zp = transform.compute_lla_difference(lla[k], d["pos_meas"][j])[:2]
-        x, P, _ = kalman.correct(x, P, zp, Hp, Rp)
+        x = x + Kp @ (zp - Hp @ x)
         zv = vel[k, :2] - d["vel_meas"][j, :2]
-        x, P, _ = kalman.correct(x, P, zv, Hv, Rv)
+        x = x + Kv @ (zv - Hv @ x)
         if not np.all(np.isfinite(x)):
             raise FloatingPointError("the filter diverged")
         lla[k], vel[k], mat[k] = _correct(em, lla[k], vel[k], mat[k], x[:em.n_states])
