@@ -114,17 +114,17 @@ def test_figures_keep_a_light_background_in_dark_mode(book_results):
 # ---- the checker catches what it is there to catch -----------------------
 
 def _page_with_math_and_images() -> str:
-    best = None
+    """The smallest page with math and an image (the quickest to load, each
+    corruption below loads it again); else the smallest with math."""
+    both, math = [], []
     for page in PAGES:
         text = (HTML / page).read_text(encoding="utf-8")
         has_math = 'class="math' in text or re.search(r'class="[^"]*\bmath\b', text)
-        if has_math and "<img" in text:
-            return page
-        if has_math and best is None:
-            best = page
-    if best is None:
+        if has_math:
+            (both if "<img" in text else math).append((len(text), page))
+    if not both and not math:
         pytest.skip("no page with math to corrupt")
-    return best
+    return min(both or math)[1]
 
 
 def _copy_page(tmp_path: Path, page: str, edit) -> tuple[Path, str]:
@@ -146,88 +146,92 @@ def _copy_page(tmp_path: Path, page: str, edit) -> tuple[Path, str]:
     return root, page
 
 
-def _new_problems(book_browser, tmp_path, page, edit) -> list[str]:
-    pristine_root, _ = _copy_page(tmp_path / "pristine", page, lambda s: s + " ")
+def _new_problems(book_browser, tmp_path, page, edit, pristine) -> list[str]:
     broken_root, _ = _copy_page(tmp_path / "broken", page, edit)
-    before = set(book_browser.check_page(pristine_root, page).problems)
+    before = set(pristine.problems)
     after = book_browser.check_page(broken_root, page)
     assert not after.ok
     return [p for p in after.problems if p not in before]
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def sample_page(browser_check):
     return _page_with_math_and_images()
 
 
+@pytest.fixture(scope="session")
+def pristine(book_browser, sample_page, tmp_path_factory):
+    """The checker's result on an unbroken copy of the sample page (copied as the
+    broken ones are), once: what each corruption must add to."""
+    root, _ = _copy_page(tmp_path_factory.mktemp("pristine"), sample_page, lambda s: s + " ")
+    return book_browser.check_page(root, sample_page)
+
+
 @pytest.fixture
 def workdir(tmp_path):
-    (tmp_path / "pristine").mkdir()
     (tmp_path / "broken").mkdir()
     return tmp_path
 
 
-def test_checker_fails_when_mathjax_is_missing(book_browser, workdir, sample_page):
+def test_checker_fails_when_mathjax_is_missing(book_browser, workdir, sample_page, pristine):
     def drop_mathjax(html):
         return re.sub(r'<script[^>]*src="[^"]*mathjax[^"]*"[^>]*>\s*</script>',
                       "", html, flags=re.I)
 
-    new = _new_problems(book_browser, workdir, sample_page, drop_mathjax)
+    new = _new_problems(book_browser, workdir, sample_page, drop_mathjax, pristine)
     assert any("not typeset" in p for p in new), new
     assert any("MathJax" in p for p in new), new
     assert any("raw TeX" in p for p in new), new
 
 
-def test_checker_fails_on_dollar_math_left_as_text(book_browser, workdir, sample_page):
+def test_checker_fails_on_dollar_math_left_as_text(book_browser, workdir, sample_page, pristine):
     # an inline glue of Markdown math parsed without dollarmath, and a bib
     # note's \texttt, reach the page as characters
     bad = r"<p>the closed form is $1.6 \times 10^{-10}$ of the peak</p><p>read in \texttt hg_model</p>"
     new = _new_problems(book_browser, workdir, sample_page,
-                        lambda html: html.replace("</article>", bad + "</article>", 1))
+                        lambda html: html.replace("</article>", bad + "</article>", 1), pristine)
     assert sum("raw TeX" in p for p in new) >= 2, new
 
 
-def test_checker_fails_on_a_tex_error(book_browser, workdir, sample_page):
+def test_checker_fails_on_a_tex_error(book_browser, workdir, sample_page, pristine):
     bad = ('<div class="math notranslate nohighlight">'
            r"\[\frac{\delta r}\]</div>")
 
     new = _new_problems(book_browser, workdir, sample_page,
-                        lambda html: html.replace("</article>", bad + "</article>", 1))
+                        lambda html: html.replace("</article>", bad + "</article>", 1), pristine)
     assert any("MathJax error" in p for p in new), new
 
 
-def test_checker_fails_on_a_request_outside_the_book(book_browser, workdir,
-                                                     sample_page):
+def test_checker_fails_on_a_request_outside_the_book(book_browser, workdir, sample_page, pristine):
     # loopback address; the route handler aborts it before any connection
     link = '<link rel="stylesheet" href="http://127.0.0.1:9/outside.css">'
     new = _new_problems(book_browser, workdir, sample_page,
-                        lambda html: html.replace("</head>", link + "</head>", 1))
+                        lambda html: html.replace("</head>", link + "</head>", 1), pristine)
     assert any("request left the book" in p and "127.0.0.1:9" in p
                for p in new), new
 
 
-def test_checker_fails_on_a_missing_image(book_browser, workdir, sample_page):
+def test_checker_fails_on_a_missing_image(book_browser, workdir, sample_page, pristine):
     img = '<img src="../_images/no-such-figure.png" alt="missing">'
     new = _new_problems(book_browser, workdir, sample_page,
-                        lambda html: html.replace("</article>", img + "</article>", 1))
+                        lambda html: html.replace("</article>", img + "</article>", 1), pristine)
     assert any("image did not load" in p and "no-such-figure" in p
                for p in new), new
 
 
-def _new_reader_problems(book_browser, tmp_path, page, edit) -> list[str]:
-    pristine_root, _ = _copy_page(tmp_path / "pristine", page, lambda s: s + " ")
+def _new_reader_problems(book_browser, tmp_path, page, edit, pristine) -> list[str]:
     broken_root, _ = _copy_page(tmp_path / "broken", page, edit)
-    before = set(book_browser.check_page(pristine_root, page).reader_problems)
+    before = set(pristine.reader_problems)
     after = book_browser.check_page(broken_root, page)
     return [p for p in after.reader_problems if p not in before]
 
 
-def test_checker_fails_on_a_repr_and_a_sympy_name(book_browser, workdir, sample_page):
+def test_checker_fails_on_a_repr_and_a_sympy_name(book_browser, workdir, sample_page, pristine):
     bad = ("<p>[0.1, 0.25, 3.0]</p><p>{'gyro': 1}</p><p>0.0123456789012</p><p>nan ″</p>"
            "<p>1e+03 µg</p><p>psi_dot</p>"
            '<div class="math notranslate nohighlight">\\[\\delta_{a X} + \\Delta_{\\omega X}\\]</div>')
     new = _new_reader_problems(book_browser, workdir, sample_page,
-                               lambda html: html.replace("</article>", bad + "</article>", 1))
+                               lambda html: html.replace("</article>", bad + "</article>", 1), pristine)
     assert any("Python list" in p for p in new), new
     assert any("Python dict" in p for p in new), new
     assert any("all its digits" in p for p in new), new
@@ -237,18 +241,18 @@ def test_checker_fails_on_a_repr_and_a_sympy_name(book_browser, workdir, sample_
     assert any("SymPy name in the math" in p for p in new), new
 
 
-def test_checker_fails_on_a_table_captioned_as_a_figure(book_browser, workdir, sample_page):
+def test_checker_fails_on_a_table_captioned_as_a_figure(book_browser, workdir, sample_page, pristine):
     fig = ('<figure><table><tr><td>1</td></tr></table>'
            '<figcaption>Fig. 9 a table in a figure</figcaption></figure>')
     new = _new_reader_problems(book_browser, workdir, sample_page,
-                               lambda html: html.replace("</article>", fig + "</article>", 1))
+                               lambda html: html.replace("</article>", fig + "</article>", 1), pristine)
     assert any("table captioned as a figure" in p and "Fig. 9" in p for p in new), new
 
 
-def test_checker_fails_on_an_element_wider_than_its_column(book_browser, workdir, sample_page):
+def test_checker_fails_on_an_element_wider_than_its_column(book_browser, workdir, sample_page, pristine):
     wide = '<div style="width: 3000px; background: red">too wide</div>'
     left = '<p style="margin-left: -400px">under the sidebar</p>'
     new = _new_reader_problems(book_browser, workdir, sample_page,
-                               lambda html: html.replace("</article>", wide + left + "</article>", 1))
+                               lambda html: html.replace("</article>", wide + left + "</article>", 1), pristine)
     assert all(any(f"at {w} px" in p and "too wide" in p for p in new) for w in (800, 1280, 1600)), new
     assert any("under the sidebar" in p for p in new), new
