@@ -315,6 +315,34 @@ def test_monte_carlo_of_pyins_filter_sits_in_the_covariance_band(flown):
     assert mc.upper["heading"][-1] / mc.lower["heading"][-1] < 1.9
 
 
+def test_the_build_asserts_a_wider_band_than_it_draws():
+    """The band drawn is the runs' 95 % one; the build asks the 99.9 % one of the same
+    runs, so a prediction between the two passes the build and is reported outside."""
+    import dataclasses
+
+    from derivations.verification import aided_mc as MC
+    a = P.aided.with_overrides(flown="turns", loss="turn")
+    mc = MC.monte_carlo(_imu(), P, a, runs=100)             # the test above's runs (cached)
+    assert MC.BUILD_CONFIDENCE > mc.confidence
+    lo, hi, olo, ohi = mc.bands_at(mc.confidence)
+    assert all(np.allclose(lo[q], mc.lower[q], rtol=1e-12) and np.allclose(hi[q], mc.upper[q], rtol=1e-12)
+               for q in mc.sample)
+    assert np.allclose(olo, mc.outage_lower, rtol=1e-12) and np.allclose(ohi, mc.outage_upper, rtol=1e-12)
+    assert mc.inside_at(mc.confidence) == mc.inside
+    _, wide_hi, _, wide_ohi = mc.bands_at(MC.BUILD_CONFIDENCE)
+    assert wide_hi["heading"][-1] > mc.upper["heading"][-1]
+    # a covariance above the 95 % band, below the 99.9 % one
+    between = dict(mc.predicted, heading=mc.predicted["heading"].copy())
+    between["heading"][-1] = (mc.upper["heading"][-1] + wide_hi["heading"][-1]) / 2
+    odd = dataclasses.replace(mc, predicted=between)
+    assert not odd.inside and ("heading", float(mc.check_times[-1])) in odd.outside()
+    assert odd.inside_at(MC.BUILD_CONFIDENCE)
+    # and beyond the wide band the build fails too
+    beyond = dict(between, heading=between["heading"].copy())
+    beyond["heading"][-1] = 1.01 * wide_hi["heading"][-1]
+    assert not dataclasses.replace(mc, predicted=beyond).inside_at(MC.BUILD_CONFIDENCE)
+
+
 # --------------------------------------------------------------------------
 # figures as the filter sees them
 # --------------------------------------------------------------------------

@@ -66,6 +66,12 @@ from ..specification.params import Parameters, require_aided
 
 #: the IMU sample interval of the runs [s]
 IMU_DT = 0.1
+#: the simultaneous level at which the book's build asserts the band: wider than the
+#: band it draws and reports (``confidence``, 95 %). The runs are drawn from fixed
+#: seeds, so for a correct covariance a 95 % band is missed, by chance, on about one
+#: parameter file in twenty (an outage of 6 min instead of 10 does it), and a build
+#: that a correct model can fail is no check; at 99.9 % one file in a thousand.
+BUILD_CONFIDENCE = 0.999
 #: the quantities compared while aided: label -> (covariance state, pyins column)
 QUANTITIES = {"heading": "psi_U", "tilt N1": "psi_N", "tilt E1": "psi_E",
               "velocity N1": "dv_N", "velocity E1": "dv_E",
@@ -350,6 +356,29 @@ class AidedMonteCarlo:
                  for q in self.sample)
         return ok and bool(np.all((self.outage_lower <= self.outage_predicted)
                                   & (self.outage_predicted <= self.outage_upper)))
+
+    def bands_at(self, confidence: float) -> tuple[dict, dict, np.ndarray, np.ndarray]:
+        """The simultaneous intervals of the same runs at another ``confidence``:
+        ({quantity: lower}, {quantity: upper}, outage lower, outage upper)."""
+        level = 1 - (1 - confidence) / self.checks
+        lower, upper = {}, {}
+        for q, s in self.sample.items():
+            lower[q], upper[q] = _interval(s ** 2, self.runs, level)
+        olo, ohi = _interval(self.outage_sample ** 2, self.runs, level)
+        return lower, upper, olo, ohi
+
+    def inside_at(self, confidence: float) -> bool:
+        """Every prediction within the simultaneous band at ``confidence`` (the
+        book's build asks :data:`BUILD_CONFIDENCE`)."""
+        lower, upper, olo, ohi = self.bands_at(confidence)
+        ok = all(np.all((lower[q] <= self.predicted[q]) & (self.predicted[q] <= upper[q]))
+                 for q in self.sample)
+        return ok and bool(np.all((olo <= self.outage_predicted) & (self.outage_predicted <= ohi)))
+
+    @property
+    def checks(self) -> int:
+        """How many intervals the band covers together (Bonferroni)."""
+        return len(self.sample) * len(self.check_times) + 2 * len(self.outage_times)
 
     def outside(self) -> list:
         """(quantity, time) of every check whose prediction falls outside its interval."""
