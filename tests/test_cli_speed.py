@@ -2,7 +2,8 @@
 
 * A cold ``table`` (empty derivation cache) on a terminal shows one progress
   line on stderr that rewrites itself (carriage return, erase line) and is
-  erased at the end; piped, stderr stays empty. Both print the same table.
+  erased at the end; piped (cold but for the theory's SymPy results), stderr
+  stays empty. Both print the same table.
 * A warm ``table --format json`` runs no strapdown simulation: the
   verification comes from the disk cache, also when a field the verification
   does not read (the allocation method) differs.
@@ -14,6 +15,7 @@ import io
 import json
 import os
 import pty
+import shutil
 import subprocess
 import sys
 import threading
@@ -66,8 +68,17 @@ def test_a_cold_call_shows_one_progress_line_on_a_terminal_and_nothing_when_pipe
     # the line is rewritten in place (never a new line) and erased at the end
     assert "\n" not in term
     assert term.endswith("\r\x1b[K")
+    # piped, cold too, but for the SymPy derivations of the theory layer, taken from the first
+    # call's cache (about a third of a cold call, and none of it reports progress): the
+    # specification's computations, which do (the envelope search first), run again
+    pipe_cache = tmp_path / "cache-pipe"
+    pipe_cache.mkdir()
+    theory = list((tmp_path / "cache-tty").glob("derivations.theory.*.pickle"))
+    assert theory and not list((tmp_path / "cache-tty").glob("derivations.theory.*.tmp"))
+    for f in theory:
+        shutil.copy2(f, pipe_cache / f.name)
     piped = subprocess.run([sys.executable, "-m", "derivations", "table"], capture_output=True,
-                           text=True, env=_env(tmp_path / "cache-pipe"), cwd=ROOT, timeout=1800)
+                           text=True, env=_env(pipe_cache), cwd=ROOT, timeout=1800)
     assert piped.returncode == 0
     assert piped.stderr == ""
     assert piped.stdout == out
