@@ -233,6 +233,7 @@ def position_error(trajectory, components=(), level_at_start: bool = True) -> pd
 # and figures; cached: the navigator is written to be read, not to be fast)
 # --------------------------------------------------------------------------
 
+#: m/s² per µg (standard gravity, 9.80665 m/s² by definition)
 MICRO_G = 9.80665e-6
 #: (flight, row of the paper's tables whose manoeuvre it flies, the error injected
 #: as :func:`derivations.simulation.strapdown.simulate_errors` takes it, its label)

@@ -68,9 +68,10 @@ from ..specification.params import Parameters, require_aided
 IMU_DT = 0.1
 #: the simultaneous level at which the book's build asserts the band: wider than the
 #: band it draws and reports (``confidence``, 95 %). The runs are drawn from fixed
-#: seeds, so for a correct covariance a 95 % band is missed, by chance, on about one
-#: parameter file in twenty (an outage of 6 min instead of 10 does it), and a build
-#: that a correct model can fail is no check; at 99.9 % one file in a thousand.
+#: seeds, so for a correct covariance a 95 % band (Bonferroni, conservative) is
+#: missed by chance on up to one parameter file in twenty (the default file with a
+#: 6 min outage is one), and a build that a correct model can fail is no check; at
+#: 99.9 %, on up to one file in a thousand.
 BUILD_CONFIDENCE = 0.999
 #: the quantities compared while aided: label -> (covariance state, pyins column)
 QUANTITIES = {"heading": "psi_U", "tilt N1": "psi_N", "tilt E1": "psi_E",
