@@ -329,7 +329,7 @@ def test_the_build_asserts_a_wider_band_than_it_draws():
                for q in mc.sample)
     assert np.allclose(olo, mc.outage_lower, rtol=1e-12) and np.allclose(ohi, mc.outage_upper, rtol=1e-12)
     assert mc.inside_at(mc.confidence) == mc.inside
-    _, wide_hi, _, wide_ohi = mc.bands_at(MC.BUILD_CONFIDENCE)
+    _, wide_hi, _, _ = mc.bands_at(MC.BUILD_CONFIDENCE)
     assert wide_hi["heading"][-1] > mc.upper["heading"][-1]
     # a covariance above the 95 % band, below the 99.9 % one
     between = dict(mc.predicted, heading=mc.predicted["heading"].copy())
