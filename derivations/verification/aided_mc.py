@@ -353,15 +353,17 @@ class AidedMonteCarlo:
 
     @property
     def inside(self) -> bool:
-        ok = all(np.all((self.lower[q] <= self.predicted[q]) & (self.predicted[q] <= self.upper[q]))
+        return self._within(self.lower, self.upper, self.outage_lower, self.outage_upper)
+
+    def _within(self, lower: dict, upper: dict, olo: np.ndarray, ohi: np.ndarray) -> bool:
+        ok = all(np.all((lower[q] <= self.predicted[q]) & (self.predicted[q] <= upper[q]))
                  for q in self.sample)
-        return ok and bool(np.all((self.outage_lower <= self.outage_predicted)
-                                  & (self.outage_predicted <= self.outage_upper)))
+        return ok and bool(np.all((olo <= self.outage_predicted) & (self.outage_predicted <= ohi)))
 
     def bands_at(self, confidence: float) -> tuple[dict, dict, np.ndarray, np.ndarray]:
         """The simultaneous intervals of the same runs at another ``confidence``:
         ({quantity: lower}, {quantity: upper}, outage lower, outage upper)."""
-        level = 1 - (1 - confidence) / self.checks
+        level = _bonferroni(confidence, self.checks)
         lower, upper = {}, {}
         for q, s in self.sample.items():
             lower[q], upper[q] = _interval(s ** 2, self.runs, level)
@@ -371,15 +373,12 @@ class AidedMonteCarlo:
     def inside_at(self, confidence: float) -> bool:
         """Every prediction within the simultaneous band at ``confidence`` (the
         book's build asks :data:`BUILD_CONFIDENCE`)."""
-        lower, upper, olo, ohi = self.bands_at(confidence)
-        ok = all(np.all((lower[q] <= self.predicted[q]) & (self.predicted[q] <= upper[q]))
-                 for q in self.sample)
-        return ok and bool(np.all((olo <= self.outage_predicted) & (self.outage_predicted <= ohi)))
+        return self._within(*self.bands_at(confidence))
 
     @property
     def checks(self) -> int:
         """How many intervals the band covers together (Bonferroni)."""
-        return len(self.sample) * len(self.check_times) + 2 * len(self.outage_times)
+        return _family(len(self.sample), len(self.check_times), len(self.outage_times))
 
     def outside(self) -> list:
         """(quantity, time) of every check whose prediction falls outside its interval."""
@@ -390,6 +389,17 @@ class AidedMonteCarlo:
                 zip(self.outage_times, self.outage_lower[:, c], self.outage_predicted[:, c],
                     self.outage_upper[:, c]) if not lo <= pr <= hi]
         return bad
+
+
+def _family(quantities: int, times: int, outage_times: int) -> int:
+    """How many intervals are covered together: each quantity at each check time,
+    and the two position errors at each time of the outage."""
+    return quantities * times + 2 * outage_times
+
+
+def _bonferroni(confidence: float, m: int) -> float:
+    """The level of each of ``m`` intervals that cover together at ``confidence``."""
+    return 1 - (1 - confidence) / m
 
 
 def _interval(s2, n, level):
@@ -440,8 +450,7 @@ def _mc(imu, p, runs, seed, confidence, outage, check_every, outage_every):
         for q in QUANTITIES:
             samples[q][i] = out[q]
         dr[i] = d
-    m = len(QUANTITIES) * len(checks) + 2 * len(out_t)
-    level = 1 - (1 - confidence) / m
+    level = _bonferroni(confidence, _family(len(QUANTITIES), len(checks), len(out_t)))
     sample, lower, upper, predicted = {}, {}, {}, {}
     k_an = np.searchsorted(an.time, checks - 1e-9)
     for q, state in QUANTITIES.items():
