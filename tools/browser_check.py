@@ -303,6 +303,13 @@ _LAYOUT_JS = r"""
 """
 
 
+#: resolves after two animation frames: a resize (or a theme change) has been
+#: laid out and painted by then (the layout check asks the sizes it measures)
+_NEXT_FRAMES_JS = """
+() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(() => done(true))))
+"""
+
+
 def _is_local(url: str) -> bool:
     return url.startswith(("file://", "data:", "blob:", "about:"))
 
@@ -375,7 +382,7 @@ class BookBrowser:
             result.reader_problems += page.evaluate(_READER_JS)
             for width in widths:
                 page.set_viewport_size({"width": width, "height": 900})
-                page.wait_for_timeout(150)
+                page.evaluate(_NEXT_FRAMES_JS)     # the page laid out at the new width
                 result.reader_problems += [f"at {width} px: {p}"
                                            for p in page.evaluate(_LAYOUT_JS)]
             page.set_viewport_size({"width": 1280, "height": 900})
@@ -398,6 +405,9 @@ class BookBrowser:
     def _screenshots(page, outdir: Path, stem: str, full_page: bool) -> None:
         """Screenshots in the light and the dark theme: the full page (when
         ``full_page``) and one per image (the matplotlib figures)."""
+        figs = page.locator("article img")
+        if not full_page and figs.count() == 0:
+            return                  # nothing to capture in either theme
         outdir.mkdir(parents=True, exist_ok=True)
         for mode in ("light", "dark"):
             page.evaluate(
@@ -411,7 +421,6 @@ class BookBrowser:
             if full_page:
                 page.screenshot(path=str(outdir / f"{stem}-{mode}.png"),
                                 full_page=True)
-            figs = page.locator("article img")
             for i in range(figs.count()):
                 # the image with a margin of the page around it, so the
                 # screenshot shows how it sits on the theme's background.
@@ -420,7 +429,7 @@ class BookBrowser:
                 # can reflow the page between measuring and capturing.
                 fig = figs.nth(i)
                 fig.scroll_into_view_if_needed()
-                page.wait_for_timeout(100)
+                page.evaluate(_NEXT_FRAMES_JS)
                 box = fig.bounding_box()
                 if not box or box["width"] < 1:
                     continue
