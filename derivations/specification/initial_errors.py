@@ -77,13 +77,20 @@ class Response:
 
 @lru_cache(maxsize=None)
 def _derived():
-    from ..theory.channel import velocity_step_response
-    from ..theory.error_state import heading_forcing
-    h = sp.lambdify((S.t, S.R, S.g), sp.simplify(velocity_step_response() / S.dv0), "numpy")
-    fN, fE = heading_forcing()
+    h, fN, fE = _derived_disk()
     args = (S.f_lvl["N"], S.f_lvl["U"], S.f_lvl["E"])
     forcing = (sp.lambdify(args, fN, "numpy"), sp.lambdify(args, fE, "numpy"))
-    return h, forcing
+    return sp.lambdify((S.t, S.R, S.g), h, "numpy"), forcing
+
+
+@disk_cache
+def _derived_disk():
+    """The velocity step response per unit step and the heading error's forcing
+    (SymPy; derived once per change of the package's sources)."""
+    from ..theory.channel import velocity_step_response
+    from ..theory.error_state import heading_forcing
+    fN, fE = heading_forcing()
+    return sp.simplify(velocity_step_response() / S.dv0), fN, fE
 
 
 def sample(flight: Flight, p: Parameters, dt: float = DT):

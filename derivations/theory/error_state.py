@@ -98,7 +98,8 @@ def _vec(d, axes) -> sp.Matrix:
 
 @lru_cache(maxsize=None)
 def attitude_rate():
-    """ψ̇ derived from the true and the computed Poisson equations.
+    """ψ̇ derived from the true and the computed Poisson equations
+    (:func:`_attitude_rate_disk`, derived once per change of the package's sources).
 
     C = C_nb(heading, bank); true Ċ = C[ω_b×] − [ω_in×]C, computed
     Ĉ̇ = Ĉ[(ω_b + δω_b)×] − [ω_in×]Ĉ with Ĉ = (I − [ψ×])C, and by the product
@@ -106,6 +107,11 @@ def attitude_rate():
     δω_b and multiplied by Cᵀ, is −[ψ̇×]; the body rate ω_b cancels. Returns
     the 3-vector ψ̇ (N1, U, E1) in ψ, δω_b (symbols ``delta_omega_X`` ...) and ω_in.
     """
+    return _attitude_rate_disk()
+
+
+@disk_cache
+def _attitude_rate_disk():
     C = _c_nb(psi, phi)
     w_b = sp.Matrix(sp.symbols("w_bX w_bY w_bZ", real=True))
     dw = sp.Matrix([sp.Symbol(f"delta_omega_{i}", real=True) for i in S.AXES])
@@ -125,7 +131,8 @@ def attitude_rate():
 
 @lru_cache(maxsize=None)
 def velocity_rate():
-    """δv̇ (horizontal) derived from the true and the computed velocity equations.
+    """δv̇ (horizontal) derived from the true and the computed velocity equations
+    (:func:`_velocity_rate_disk`, derived once per change of the package's sources).
 
     v̇ = C f_b + g(r) − ω_c × v, the same with Ĉ, f_b + δf_b, the computed
     position and v̂; gravity of a sphere of radius R, g(r) = −g·r/|r|, seen in
@@ -134,6 +141,11 @@ def velocity_rate():
     level-frame specific force f_n. Returns ``(δv̇_N, δv̇_E)`` and the symbols of
     δf_b (``delta_a_X`` ...).
     """
+    return _velocity_rate_disk()
+
+
+@disk_cache
+def _velocity_rate_disk():
     C = _c_nb(psi, phi)
     df = sp.Matrix([sp.Symbol(f"delta_a_{i}", real=True) for i in S.AXES])
     ps = _vec(S.err_psi, _LEVEL)
