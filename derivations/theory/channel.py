@@ -20,6 +20,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from ..common.cache import disk_cache
 from . import symbols as S
 from .sensor_models import linearise
 
@@ -84,6 +85,7 @@ def schuler_period():
 
 
 @lru_cache(maxsize=None)
+@disk_cache
 def solve_channel(v0=0, a0=S.alpha0, da=S.da, dw=S.dw):
     """Solve (3)-(4) with dsolve; δv(0) = v0, α(0) = a0; constant δa, δω.
 
@@ -120,6 +122,8 @@ def residuals(solution, v0=0, a0=S.alpha0, da=S.da, dw=S.dw):
     return [sp.simplify(r) for r in res]
 
 
+@lru_cache(maxsize=None)
+@disk_cache
 def matrix_exponential_solution(v0=0, a0=S.alpha0, da=S.da, dw=S.dw):
     """Independent check of :func:`solve_channel`: x(t) = e^{At}x0 + ∫ e^{A(t−s)} b ds."""
     A = system_matrix()

@@ -18,6 +18,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from ..common.cache import disk_cache
 from . import symbols as S
 from .channel import solve_channel
 from .sensor_models import active_rotation, error_lines, linearise
@@ -33,6 +34,8 @@ c_gam = sp.Symbol("c_gamma", positive=True)
 
 # --- levelling ----------------------------------------------------------------
 
+@lru_cache(maxsize=None)
+@disk_cache
 def levelling_errors():
     """Pitch and roll errors left by levelling with erroneous accelerometers.
 
@@ -56,6 +59,8 @@ def levelling_errors():
     return sp.simplify(d_theta), sp.simplify(d_roll)
 
 
+@lru_cache(maxsize=None)
+@disk_cache
 def residual_after_heading_change(dpsi=S.dpsi):
     """Horizontal specific-force error (N1, E1) after levelling, then a heading change.
 
@@ -85,6 +90,7 @@ def residual_after_heading_change(dpsi=S.dpsi):
 # --- the paper's heading-turn model ------------------------------------------------
 
 @lru_cache(maxsize=None)
+@disk_cache
 def pitch_roll_solution():
     """Solve dδθ/dt = Ω·δγ, dδγ/dt = −Ω·δθ (paper's turn model), Ω = ω_Y·cos γ.
 
@@ -129,6 +135,7 @@ def rot2(angle):
 
 
 @lru_cache(maxsize=None)
+@disk_cache
 def eq8_after_turn():
     """δr(t) after a heading turn of Δψ with levelling-balanced accelerometer errors.
 
@@ -157,6 +164,7 @@ def _c_nb(heading, bank):
 
 
 @lru_cache(maxsize=None)
+@disk_cache
 def manoeuvre_tilt(kind="scale_factor", dpsi=sp.pi):
     """Horizontal tilt (N1, E1) left by gyro errors over roll-in, turn, roll-out.
 
