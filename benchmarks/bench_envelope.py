@@ -6,10 +6,13 @@ Prints, with the on-disk cache off (DERIVATIONS_CACHE=off):
 
 * the cold search of the default envelope (every flight, the governing flights
   refined, evaluated on the fine grid: ``envelope._envelope_compute``, which
-  ``envelope_bounds`` caches) against today's flight-by-flight search frozen in
-  ``benchmarks/envelope_baseline.py``, in the same process: the median of
-  ``--repeat`` runs of each, their ratio, and whether the search takes at most
-  0.5 s (issue 22). The baseline's derived blocks are lambdified before it is
+  ``envelope_bounds`` caches) against the flight-by-flight search frozen in
+  ``benchmarks/envelope_baseline.py``, in the same process, on the flights the
+  frozen search knows (GNSS lost in straight flight): the median of ``--repeat``
+  runs of each, their ratio and whether the results are identical; then the
+  file's own envelope (with the flights that start in the aided turn, when the
+  file's ``aided.loss`` is ``turn``) and whether it takes at most 0.5 s
+  (issue 22). The baseline's derived blocks are lambdified before it is
   timed (the package's come from generated code); the package's in-process
   caches of the grid terms are emptied before every run;
 * the strapdown verification of derivations.verification.checks.verify_envelope:
@@ -62,17 +65,32 @@ def main():
     args = ap.parse_args()
     print("load average: " + " ".join(f"{x:.2f}" for x in os.getloadavg()) + f" ({os.cpu_count()} CPUs)")
     P = params.load()
+    # the frozen search predates the loss of GNSS in a turn: it is compared on the
+    # flights it knows (the loss in straight flight: the aided section at its
+    # default, as tests/test_envelope_fast.py does); the file's own envelope, with
+    # the flights that start in the aided turn when the file asks for them, is
+    # timed against the goal
+    straight = dataclasses.replace(P, **{f.name: f.default for f in dataclasses.fields(P)
+                                         if f.name in E._NOT_IN_SEARCH}, delta_r=1.0, margin=0.0)
     unit = dataclasses.replace(E.without_unread(P), delta_r=1.0, margin=0.0)
     B._blocks()                                          # today's lambdified blocks, before timing
-    new = [_cold_package_search(unit) for _ in range(args.repeat)]
-    old = [_baseline_search(unit) for _ in range(args.repeat)]
+    new = [_cold_package_search(straight) for _ in range(args.repeat)]
+    old = [_baseline_search(straight) for _ in range(args.repeat)]
     t_new, t_old = statistics.median(t for t, _ in new), statistics.median(t for t, _ in old)
     same = all(r == old[0][1] for _, r in new)
     n = new[0][1][("gyro.drift", "worst")].flights
-    print(f"envelope search, {n} flights, cold: {t_new:.3f} s (median of {args.repeat}; "
-          f"min {min(t for t, _ in new):.3f} s); today's flight-by-flight search {t_old:.2f} s: "
-          f"{t_old / t_new:.1f}x faster; results {'identical' if same else 'DIFFERENT'}; "
-          f"goal <= {GOAL_S} s: {'met' if t_new <= GOAL_S else 'NOT met'}")
+    print(f"envelope search with the loss in straight flight, {n} flights, cold: {t_new:.3f} s "
+          f"(median of {args.repeat}; min {min(t for t, _ in new):.3f} s); the frozen flight-by-flight "
+          f"search {t_old:.2f} s: {t_old / t_new:.1f}x faster; results {'identical' if same else 'DIFFERENT'}")
+    if unit != straight:
+        own = [_cold_package_search(unit) for _ in range(args.repeat)]
+        t_own = statistics.median(t for t, _ in own)
+        n_own = own[0][1][("gyro.drift", "worst")].flights
+        print(f"the file's envelope (GNSS lost in the aided turn too), {n_own} flights, cold: "
+              f"{t_own:.3f} s (median of {args.repeat}); {t_own / t_new:.2f}x the search above")
+    else:
+        t_own = t_new
+    print(f"goal <= {GOAL_S} s for the file's envelope: {'met' if t_own <= GOAL_S else 'NOT met'}")
     if args.no_verification:
         return
 

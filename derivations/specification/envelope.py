@@ -1068,18 +1068,19 @@ def _envelope_compute(p: Parameters, dt: float, refine: bool) -> dict:
     out = {}
     for n, (key, h) in enumerate((k, h) for k in ROW_KEYS for h in HORIZONS):
         cs = [float(x) for x in peaks[(key, h)]]
-        if max(cs) <= 0:
+        largest = max(cs)            # once: asked of every flight below, it made the loop quadratic
+        if largest <= 0:
             out[(key, h)] = RowBound(key, h, math.inf, math.inf, 0.0, None, (), 0.0, len(fl))
             continue
         # the simplest flight among the ties: fewest manoeuvres, earliest start
         # (the first in the order of flights() when the peaks are equal too)
-        i = min((i for i, c in enumerate(cs) if c >= (1 - TIE) * max(cs)),
+        i = min((i for i, c in enumerate(cs) if c >= (1 - TIE) * largest),
                 key=lambda i: (len(fl[i].manoeuvres), fl[i].start, -cs[i]))
         # the largest peak and the chosen one, from the full responses (the refinement
         # compares with them, and the bound covers the largest): the largest is among
         # the flights within rounding of the search's largest
         exact = {j: _row_peak(fl[j], p, key, h, dt)[0]
-                 for j in sorted({i} | {j for j, c in enumerate(cs) if c >= (1 - 1e-9) * max(cs)})}
+                 for j in sorted({i} | {j for j, c in enumerate(cs) if c >= (1 - 1e-9) * largest})}
         top = max(exact.values())
         best = (exact[i], None, None, fl[i])
         if refine and best[3].manoeuvres:
