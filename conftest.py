@@ -58,8 +58,8 @@ EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: the longest modules of the late tier, first in the collection (in this order):
 #: --dist loadscope hands modules to the workers in collection order, so a long
 #: one collected last keeps one worker busy after the other has finished (a
-#: fresh clone's late tier: test_rebuild 630 s, the browser's page check 280 s,
-#: test_book 160 s, the rest 20-55 s each)
+#: fresh clone's late tier, 2026-12-24: test_rebuild 224 s, the browser's page check
+#: 135 s, test_book 35 s, the rest under 20 s each)
 LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_book.py")
 
 

@@ -1,8 +1,8 @@
 """A changed parameter file rebuilds exactly the pages that read the change.
 
 Slow (one incremental book build that executes 19 notebooks, most of their
-results cold for the new outage: about 5 min on an idle machine, 7 min in
-make test beside the other tests): it starts from the book
+results cold for the new outage: about 3.5-4 min in make test beside the
+other tests on this machine, more on a freshly booted one): it starts from the book
 that `make book` built (copied, with its Sphinx environment and jupyter-cache,
 to a temporary folder, so the repository's _build is untouched), changes the
 outage in a copy of the parameter file (DERIVATIONS_PARAMETERS), rebuilds
