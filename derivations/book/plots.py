@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import sympy as sp
 
+from ..common.constants import MICRO_G
 from ..theory import symbols as S
 
 plt.rcParams.update({"figure.facecolor": "white", "axes.facecolor": "white",
@@ -122,7 +123,7 @@ def aided_sigma(analyses: dict, pattern_events=None):
     for (label, an), c in zip(analyses.items(), ("tab:blue", "tab:orange", "tab:green", "tab:red")):
         tm = an.time / 60
         axes[0].semilogy(tm, an.sigma["psi_U"] * _RAD_DEG, color=c, label=label)
-        axes[1].semilogy(tm, an.sigma["b_accel_X"] / 9.80665e-6, color=c, label=label)
+        axes[1].semilogy(tm, an.sigma["b_accel_X"] / MICRO_G, color=c, label=label)
         if len(an.loss_times) > 1:
             for ax in axes:
                 ax.axvspan(an.loss_times[0] / 60, an.loss_times[-1] / 60, color=c, alpha=0.12)
@@ -212,7 +213,7 @@ def kalman_lesson(run, labels=None):
     ``run``: :class:`derivations.specification.kalman.OneChannel`.
     """
     labels = labels or (("position δp", 1.0, "m"), ("velocity δv", 1.0, "m/s"),
-                        ("tilt α", 180 / np.pi * 3600, "arcsec"), ("accelerometer bias b", 1 / 9.80665e-6, "µg"))
+                        ("tilt α", 180 / np.pi * 3600, "arcsec"), ("accelerometer bias b", 1 / MICRO_G, "µg"))
     fig, axes = plt.subplots(2, 2, figsize=(7.6, 5.4), sharex=True)
     tm = run.time / 60
     sampled = run.sampled_sigma()

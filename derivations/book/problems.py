@@ -38,6 +38,7 @@ from typing import Callable
 
 import sympy as sp
 
+from ..common.constants import MICRO_G
 from ..theory import symbols as S
 from . import exercises as E
 
@@ -150,7 +151,6 @@ def check_answer(label: str, answer):
 # helpers
 # --------------------------------------------------------------------------
 
-MICRO_G = 9.80665e-6          # m/s² per µg (the standard gravity is exact by definition)
 ARCSEC = math.pi / 180 / 3600
 DEG_PER_H = math.pi / 180 / 3600
 

@@ -47,6 +47,7 @@ from pyins import earth, transform
 from pyins.util import ACCEL_COLS, GYRO_COLS, LLA_COLS, RPH_COLS, VEL_COLS
 
 from ..common.cache import disk_cache
+from ..common.constants import MICRO_G
 
 __all__ = ["CONING", "ROTATION", "SCULLING", "quat_multiply", "quat_from_rotvec",
            "quat_from_dcm", "dcm_from_quat", "coning", "sculling", "integrate", "run",
@@ -233,8 +234,6 @@ def position_error(trajectory, components=(), level_at_start: bool = True) -> pd
 # and figures; cached: the navigator is written to be read, not to be fast)
 # --------------------------------------------------------------------------
 
-#: m/s² per µg (standard gravity, 9.80665 m/s² by definition)
-MICRO_G = 9.80665e-6
 #: (flight, row of the paper's tables whose manoeuvre it flies, the error injected
 #: as :func:`derivations.simulation.strapdown.simulate_errors` takes it, its label)
 AGAINST_PYINS_CASES = (

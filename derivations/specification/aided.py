@@ -56,13 +56,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..common.cache import disk_cache
+from ..common.constants import EARTH_RATE
 from ..theory import error_state as ES
 from .params import Aided, Parameters, aided_layout, require_aided
 
 N_STATES = len(ES.STATES)
 IDX = {name: k for k, name in enumerate(ES.STATE_NAMES)}
-#: Earth's rotation rate [rad/s] (WGS84)
-EARTH_RATE = 7.292115e-5
 #: the largest propagation step [s]
 MAX_STEP = 1.0
 

@@ -109,6 +109,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..common.cache import disk_cache
+from ..common.constants import EARTH_RATE  # the gyros' reading of the Earth's rotation
 from ..generated import linear_model as LM
 from ..theory import symbols as S
 from .params import Parameters
@@ -466,10 +467,6 @@ class Response:
         end = self.events.get("manoeuvre_end", 0.0)
         worst = t <= end + p.schuler_period / 2 + MARGIN_AFTER + 1e-9
         return {"outage": (out_mask, out_mask), "worst": (out_mask, worst)}
-
-
-#: Earth's rotation rate [rad/s] (WGS84), for the gyros' reading of it
-EARTH_RATE = 7.292115e-5
 
 
 def _segments(flight: Flight, p: Parameters, dt: float):

@@ -63,6 +63,7 @@ from pathlib import Path
 import numpy as np
 
 from ..common.cache import disk_cache
+from ..common.constants import EARTH_RATE, STANDARD_GRAVITY
 
 #: column -> SI unit
 COLUMNS = {"time": "s", "gyro_x": "rad/s", "gyro_y": "rad/s", "gyro_z": "rad/s",
@@ -413,7 +414,7 @@ def figures(fits: dict) -> dict:
 # --------------------------------------------------------------------------
 
 def simulate(n: int, rate: float, gyro: tuple, accel: tuple, seed: int = 1,
-             gravity: float = 9.80665, earth_rate: float = 7.292115e-5):
+             gravity: float = STANDARD_GRAVITY, earth_rate: float = EARTH_RATE):
     """A static log with known noise: ``gyro = (N, B, K)`` and ``accel = (N, B, K)`` (SI),
     every axis alike, on a bench: the z gyro also reads the Earth rate and the z
     accelerometer gravity (constants; the fit removes the mean).

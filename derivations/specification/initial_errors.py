@@ -52,6 +52,7 @@ import numpy as np
 import sympy as sp
 
 from ..common.cache import disk_cache
+from ..common.constants import EARTH_RATE
 from ..theory import symbols as S
 from .envelope import DT, MARGIN_AFTER, Flight, segments
 from .params import Parameters
@@ -61,7 +62,6 @@ ROW_KEYS = ("initial.heading", "initial.velocity")
 SI_UNIT = {"initial.heading": "rad", "initial.velocity": "m/s"}
 #: what each axis of a row is
 AXES = {"initial.heading": ("heading",), "initial.velocity": ("N1", "E1")}
-EARTH_RATE = 7.292115e-5
 
 
 @dataclass
