@@ -25,7 +25,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from derivations.specification.envelope import Flight, Manoeuvre, RowBound  # the data, not the algorithm
+from derivations.specification.envelope import Flight, Manoeuvre, RowBound, comparable  # the data (and the comparison), not the algorithm
 from derivations.specification.params import Parameters
 from derivations.theory import symbols as S
 
@@ -388,9 +388,15 @@ def _refine(f: Flight, p: Parameters, key: str, h: str, dt: float, best):
                 return 0.0
             if v.start >= p.outage:
                 return 0.0
-            return _row_peak(v, p, key, h, dt)[0]
+            peak = _row_peak(v, p, key, h, dt)[0]
+            exact[(i, float(x))] = peak
+            return comparable(peak)
         except ValueError:
             return 0.0
+
+    # the one change since it was frozen: the search compares peaks to 10 digits
+    # (derivations.specification.envelope.COMPARE_DIGITS), and keeps the exact value
+    exact = {}
 
     for i, m in enumerate(f.manoeuvres):
         if m.kind != "turn":
@@ -399,18 +405,18 @@ def _refine(f: Flight, p: Parameters, key: str, h: str, dt: float, best):
         lo, hi = max(step / 4, a - step), min(abs(p.turn_angle), a + step)
         res = minimize_scalar(lambda x: -value(i, x), bounds=(lo, hi), method="bounded",
                               options={"xatol": math.radians(0.5)})
-        if -res.fun > best[0]:
+        if -res.fun > comparable(best[0]):
             f = variant(i, res.x)
-            best = (-res.fun,) + _row_peak(f, p, key, h, dt)[1:] + (f,)
+            best = (exact[(i, float(res.x))],) + _row_peak(f, p, key, h, dt)[1:] + (f,)
     if f.manoeuvres:
         d = duration(f, p)
         top = max(0.0, p.outage - d) if h == "outage" or key == "gyro.drift" else max(0.0, p.outage - 1.0)
         if top > 0:
             res = minimize_scalar(lambda x: -value("start", x), bounds=(0.0, top), method="bounded",
                                   options={"xatol": 5.0})
-            if -res.fun > best[0]:
+            if -res.fun > comparable(best[0]):
                 f = variant("start", res.x)
-                best = (-res.fun,) + _row_peak(f, p, key, h, dt)[1:] + (f,)
+                best = (exact[("start", float(res.x))],) + _row_peak(f, p, key, h, dt)[1:] + (f,)
     return best
 
 

@@ -923,10 +923,26 @@ def _row_peaks(f: Flight, p: Parameters, key: str, dt: float) -> dict:
     return out
 
 
+#: the refinement compares peaks to this many significant digits. On the time grid
+#: a peak is a slightly noisy function of a start or an angle (a start shifted by
+#: whole steps flies the same samples): two such values can be equal but for the
+#: last bits of the summation order, and which of them the search follows must not
+#: hang on those bits (the in-browser search sums in another order and must follow
+#: the same path, ``_vendor/calculator/envelope_search.js``). The value kept is the
+#: exact one.
+COMPARE_DIGITS = 10
+
+
+def comparable(x: float) -> float:
+    """``x`` to :data:`COMPARE_DIGITS` significant digits (what the refinement compares)."""
+    return float(f"{x:.{COMPARE_DIGITS}g}")
+
+
 def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top) -> tuple:
     """Local search around a flight for the largest ``value(flight)``: each turn
     angle, then the start time, coordinate-wise, by bounded scalar maximisation
-    (scipy); a variant that cannot be flown, or starts after the outage, counts 0.
+    (scipy) of the value to :data:`COMPARE_DIGITS` digits; a variant that cannot be
+    flown, or starts after the outage, counts 0.
 
     ``best_value`` is ``value(f)``; ``start_top(flight)`` is the latest start
     searched. Returns ``(best value, flight)``. Shared by the published bounds
@@ -944,6 +960,8 @@ def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top)
                            in_progress=m.in_progress)
         return Flight(tuple(man), f.speed, f.start)
 
+    exact = {}
+
     def val(i, x):
         v = variant(i, x)
         try:
@@ -952,7 +970,8 @@ def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top)
                 return 0.0
             if v.start >= p.outage:
                 return 0.0
-            return value(v)
+            exact[(i, float(x))] = got = value(v)
+            return comparable(got)
         except ValueError:
             return 0.0
 
@@ -966,17 +985,17 @@ def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top)
             lo, hi = max(r_lo, a - step), min(r_hi, a + step)
         res = minimize_scalar(lambda x: -val(i, x), bounds=(lo, hi), method="bounded",
                               options={"xatol": math.radians(0.5)})
-        if -res.fun > best_value:
+        if -res.fun > comparable(best_value):
             f = variant(i, res.x)
-            best_value = -res.fun
+            best_value = exact[(i, float(res.x))]
     if f.manoeuvres and not f.in_turn:      # a loss in a turn starts at the loss
         top = start_top(f)
         if top > 0:
             res = minimize_scalar(lambda x: -val("start", x), bounds=(0.0, top), method="bounded",
                                   options={"xatol": 5.0})
-            if -res.fun > best_value:
+            if -res.fun > comparable(best_value):
                 f = variant("start", res.x)
-                best_value = -res.fun
+                best_value = exact[("start", float(res.x))]
     return best_value, f
 
 
