@@ -280,6 +280,20 @@ def in_range(name, value: float) -> bool:
     return above and below
 
 
+def input_range(field: str) -> dict:
+    """The allowed range of a parameter, SI, from :data:`SPEC` (what the calculator checks).
+
+    ``{"lo", "hi", "lo_open", "hi_open", "magnitude", "nonzero", "text"}``:
+    the field's ends (converted by the parameter reader itself), whether each
+    end is excluded, whether the range is of the magnitude (a signed field,
+    zero excluded), and the range as the parameter file's error states it.
+    """
+    f = SPEC[field]
+    lo, hi = bounds_si(field)
+    return {"lo": float(lo), "hi": float(hi), "lo_open": not f.lo_incl, "hi_open": not f.hi_incl,
+            "magnitude": bool(f.signed), "nonzero": bool(f.signed), "text": f.range_text}
+
+
 def range_rows() -> list[dict]:
     """One row per field: field, SI unit, allowed range, reason (for tables)."""
     rows = []
