@@ -59,8 +59,9 @@ EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: --dist loadscope hands modules to the workers in collection order, so a long
 #: one collected last keeps one worker busy after the other has finished (a
 #: fresh clone's late tier, 2026-12-24: test_rebuild 224 s, the browser's page check
-#: 135 s, test_book 35 s, the rest under 20 s each)
-LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_book.py")
+#: 135 s, the calculator's (its envelope searches, in the page and in Python) about
+#: 100 s, test_book 35 s, the rest under 20 s each)
+LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_calculator.py", "test_book.py")
 
 
 def pytest_configure(config):

@@ -2,14 +2,22 @@
 
 * :func:`calculator` is what the explore and specification pages show: an
   HTML block for the static book that loads the calculator
-  (``_vendor/calculator/``, copied to ``_static/calculator/``). Its numbers
-  come from ``generated_bounds.js``, which :mod:`derivations.codegen` prints
-  from the same SymPy expressions as ``generated_bounds.py``; the hand-written
-  ``calculator.js`` only reads the inputs, converts units with the generated
-  factors, and draws the table, the plot and the CSV. Nothing runs in the
+  (``_vendor/calculator/``, copied to ``_static/calculator/``). Its closed
+  forms come from ``generated_bounds.js``, which :mod:`derivations.codegen`
+  prints from the same SymPy expressions as ``generated_bounds.py``; its
+  envelope search is ``envelope_search.js`` (the algorithm of
+  :func:`derivations.specification.envelope.envelope_bounds`, on the blocks of
+  ``generated_linear_model.js``, printed from the derivation as
+  ``generated/linear_model.py`` is), run in a Web Worker whenever an input of
+  the envelope changes. The hand-written ``calculator.js`` reads the inputs
+  (the one-manoeuvre table's, :data:`CALCULATOR_INPUTS`, and the envelope's
+  own, :data:`ENVELOPE_QUANTITIES` and :data:`ENVELOPE_CHOICES`), checks them
+  against the file's ranges and relations, converts units with the generated
+  factors, and draws the tables, the plot and the CSV. Nothing runs in the
   notebook kernel: the kernel only writes the HTML (with the parameter file's
-  values as the start values, and the static table as the fallback); the PDF
-  gets the static table (the block's Markdown form).
+  values as the start values, its envelope search and joint limits,
+  :func:`live_envelope`, and the static table as the fallback); the PDF gets
+  the static table (the block's Markdown form).
 * :func:`static_view` evaluates the one-manoeuvre table (``spec.single_table``) and a
   figure at given values (default: the parameter file's), deterministic, for
   the notebook's static cells.
@@ -173,31 +181,109 @@ def _si_defaults(p: Parameters) -> dict:
     return {f: getattr(p, f) for f in SPEC}
 
 
+#: the envelope's own inputs of the calculator, beyond :data:`CALCULATOR_INPUTS`
+#: (which feed the one-manoeuvre table too): quantities, as there, and choices
+#: (label, the values offered; the parameter file's allowed ones)
+ENVELOPE_QUANTITIES = {
+    "speed_min": ("smallest speed V_min", (("m/s", "m/s"), ("km/h", "km/h"), ("kn", "knot"))),
+    "margin": ("model margin m", (("%", "percent"), ("fraction", "dimensionless"))),
+}
+ENVELOPE_CHOICES = {
+    "turns": "turns per outage",
+    "reversals": "reversals (S-turns)",
+    "speed_changes": "speed changes per outage",
+    "delta_v_sign": "signs of dV",
+}
+#: the fields the envelope search reads (the JavaScript search's parameters;
+#: ``loss_turn`` is added from the aided section, :func:`envelope.loss_turn`)
+SEARCH_FIELDS = ("delta_r", "outage", "margin", "bank", "turn_angle", "turns", "reversals",
+                 "speed_changes", "delta_v", "delta_v_sign", "roll_rate", "acceleration",
+                 "speed", "speed_min", "radius", "gravity")
+
+
+def search_parameters(p: Parameters) -> dict:
+    """The parameters of the in-browser envelope search (``envelope_search.js``), SI:
+    the fields it reads, and the turn GNSS may be lost in (``[bank, angle]`` or None)."""
+    from ..specification import envelope
+    out = {f: getattr(p, f) for f in SEARCH_FIELDS}
+    lt = envelope.loss_turn(p)
+    out["loss_turn"] = [float(lt[0]), float(lt[1])] if lt else None
+    return out
+
+
+def _input_meta(field: str, label: str, units) -> dict:
+    from ..specification.params import Q_, SPEC, input_range
+    f = SPEC[field]
+    return {"field": field, "section": f.section, "label": label, "si_unit": f.unit,
+            "units": [[shown, float(Q_(1.0, pint_unit).to(f.unit).magnitude)] for shown, pint_unit in units],
+            "range": input_range(field)}
+
+
+def envelope_inputs(p: Parameters) -> dict:
+    """The envelope inputs' metadata: ``{"quantities": [...], "choices": [...]}``,
+    each quantity as the generated inputs are (units with SI factors, the
+    file's range), each choice with the values the parameter file allows."""
+    from ..specification.params import CHOICES
+    choices = []
+    for field, label in ENVELOPE_CHOICES.items():
+        c = CHOICES[field]
+        choices.append({"field": field, "section": c.section, "label": label,
+                        "values": list(c.values)})
+    return {"quantities": [_input_meta(f, label, units) for f, (label, units) in ENVELOPE_QUANTITIES.items()],
+            "choices": choices}
+
+
+def aided_checks(p: Parameters):
+    """What the page needs to refuse the aided pattern the file's section cannot fly at
+    another speed (:func:`params.aided_layout`), or None without an aided section."""
+    a = getattr(p, "aided", None)
+    if a is None:
+        return None
+    return {"flown": a.flown, "loss": a.loss, "bank": a.bank, "turn_angle": a.turn_angle,
+            "turn_interval": a.turn_interval, "duration": a.duration}
+
+
 def live_envelope(p: Parameters) -> dict:
-    """What the calculator needs to recompute the *published* bounds live.
+    """What the calculator needs for the published bounds and the joint limits.
 
     The envelope search depends on the flights and the Earth, not on δr: a
     published bound is (1 − m)·δr divided by the worst per-unit peak, and an
     allocated one a fraction of that (the joint budget's fractions do not
-    depend on δr either: ``budget.bounds``), both exactly proportional to δr. So the page carries each row's bounds per metre of
-    δr (SI; None for a row the envelope does not limit), and multiplies
-    them by the δr typed in. The flight inputs (every calculator input but
-    δr) are carried too: when one differs from the parameter file's value
-    the flights are not the ones searched, and the page says that the
-    search must be re-run (``python -m derivations table``) instead of
-    showing a number. (The per-metre values carry 12 significant digits.)
+    depend on δr either: ``budget.bounds``), both exactly proportional to δr.
+    So the page carries, for the parameter file's envelope, each row's bounds
+    per metre of δr (SI; None for a row the envelope does not limit), the
+    linear bound of both readings (scaled by 1 − m for the margin typed in)
+    and the governing flights, and multiplies them by the δr typed in. For
+    any other envelope the page searches it itself (``envelope_search.js``,
+    from :func:`search_parameters`); the joint limits are the Python
+    allocation's, carried for the file's envelope, reading and margin only.
+    The envelope inputs' units and ranges (:func:`envelope_inputs`) and what
+    the aided pattern needs to be flyable at another speed
+    (:func:`aided_checks`) are carried too. (The per-metre values carry 12
+    significant digits.)
     """
+    from ..specification import envelope
     allocated = budget.bounds(p)
+    eb = envelope.envelope_bounds(p)
 
     def per_metre(value):
         # 12 digits: the page's numbers do not hang on the last bits of a float
         return float(f"{value / p.delta_r:.12g}") if math.isfinite(value) else None
+
+    def searched(rb):
+        return {"linear": per_metre(rb.linear_bound),
+                "governing": rb.governing.describe() if rb.governing is not None else None}
     return {
         "horizon": p.horizon,
         "margin": p.margin,
         "rows": {k: {"published": per_metre(spec.bound(k, p)),
-                     "recommended": per_metre(allocated[k])} for k in spec.ROW_KEYS},
+                     "recommended": per_metre(allocated[k]),
+                     "search": {h: searched(eb[(k, h)]) for h in envelope.HORIZONS}}
+                 for k in spec.ROW_KEYS},
         "flight": {f: getattr(p, f) for f in CALCULATOR_INPUTS if f != "delta_r"},
+        "search": search_parameters(p),
+        "inputs": envelope_inputs(p),
+        "aided": aided_checks(p),
     }
 
 
@@ -226,6 +312,8 @@ class Calculator:
             '(the live calculator needs JavaScript):</p>\n'
             f"{fallback}\n</div>\n"
             f'<script src="{self.prefix}generated_bounds.js"></script>\n'
+            f'<script src="{self.prefix}generated_linear_model.js"></script>\n'
+            f'<script src="{self.prefix}envelope_search.js"></script>\n'
             f'<script src="{self.prefix}calculator.js"></script>\n')
 
     def _repr_mimebundle_(self, include=None, exclude=None):

@@ -8,8 +8,12 @@ attributes, SI) are compared with the Python generated module
 (derivations.generated.bounds through derivations.specification.spec); the inputs are
 converted to SI here with pint, independently of the page's generated
 factors. The published bounds over the envelope follow δr exactly (spec.bound,
-spec.allocated at the typed δr) and are withheld, with the reason, when a
-flight input differs from the parameter file's. Then: bad input names the
+spec.allocated at the typed δr); at random envelopes typed in (every input of
+the envelope: the flight inputs, the speed range, margin, turns, reversals,
+speed changes, signs of dV, the reading) the page's own envelope search gives
+every published bound within 1e-6 of envelope.envelope_bounds at the same
+values, and the same governing flight, and the joint limits are withheld with
+the reason. Then: bad input (a relation of the envelope too) names the
 field and keeps the last good table; the downloaded CSV is the table shown; the plot has a curve per bound; every input
 is labelled and reachable with the keyboard; the calculator fits 800 px; the
 page's address holds the inputs, and opening it restores them (a value in it
@@ -22,14 +26,19 @@ missing (tests/browser/conftest.py).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from derivations.book import explore
-from derivations.specification import budget, params, spec
+from derivations.specification import budget, envelope, params, spec
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/: the envelope sets
 from derivations.specification.params import Q_
 
 PAGE = "notebooks/11_explore.html"
@@ -62,6 +71,17 @@ def _set(pg, field, text, unit=None):
     inp.fill(text)
 
 
+def _choose(pg, field, value):
+    pg.locator(f"div.spec-calculator select[data-field='{field}']").select_option(value)
+
+
+def _searched(pg):
+    """Wait for the page's envelope search of the inputs shown; its table's state."""
+    pg.wait_for_function("document.querySelector('table.calc-envelope').dataset.state !== 'computing'",
+                         timeout=120_000)
+    return pg.locator("table.calc-envelope").get_attribute("data-state")
+
+
 def _rows(pg, table: str = "calc-single") -> dict:
     """The rows of one of the calculator's tables: the one-manoeuvre table
     (calc-single) or the published bounds over the envelope (calc-envelope)."""
@@ -92,18 +112,37 @@ def _random_set(rng):
     return typed, str(rng.choice(params.HORIZONS))
 
 
+def _flyable(q) -> bool:
+    """Whether the page (and the parameter file) accept these values together."""
+    try:
+        params.check_envelope(q)
+        if q.aided is not None:
+            params.aided_layout(q)
+    except params.ParameterError:
+        return False
+    return True
+
+
 def test_calculator_equals_the_python_module_at_random_parameter_sets(page):
     rng = np.random.default_rng(2026)
     base = _base(page)
-    for _ in range(12):
+    # the smallest speed of the range, and no speed change, so that most sets fly
+    _set(page, "speed_min", "30", "m/s")
+    _choose(page, "speed_changes", "0")
+    base = dataclasses.replace(base, speed_min=30.0, speed_changes=0)
+    done = 0
+    while done < 12:
         typed, horizon = _random_set(rng)
+        # the same values, converted to SI by pint, through the Python module
+        q = base.with_overrides(**{f: Q_(float(t), u).to(_si_unit(f)).magnitude
+                                for f, (t, _s, u) in typed.items()}, horizon=horizon)
+        if not _flyable(q):
+            continue                 # the page refuses these together (tested below)
+        done += 1
         page.locator("div.spec-calculator select[id$='-horizon']").select_option(horizon)
         for field, (text, shown, _u) in typed.items():
             _set(page, field, text, shown)
         assert page.locator("div.spec-calculator").get_attribute("data-state") == "ok"
-        # the same values, converted to SI by pint, through the Python module
-        q = base.with_overrides(**{f: Q_(float(t), u).to(_si_unit(f)).magnitude
-                                for f, (t, _s, u) in typed.items()}, horizon=horizon)
         rows = _rows(page)
         assert list(rows) == list(spec.ROW_KEYS)
         for e in spec.single_table(q):
@@ -191,8 +230,10 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
       return controls.map(c => [c.id, c.tagName === 'A' ? c.textContent.length > 0
                                 : !!(root.querySelector(`label[for="${c.id}"]`) || c.getAttribute('aria-label'))]);
     }""")
-    # every input and its unit, the horizon, the CSV, the link to these inputs, the plot's parameter
-    assert len(info) == 2 * len(INPUTS) + 4 and all(ok for _id, ok in info), info
+    # every input and its unit (the one-manoeuvre table's and the envelope's), the envelope's
+    # choices, the horizon, the CSV, the link to these inputs, the plot's parameter
+    count = 2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.ENVELOPE_CHOICES) + 4
+    assert len(info) == count and all(ok for _id, ok in info), info
     # Tab from the first field walks through every control in order
     ids = [i for i, _ in info]
     page.focus(f"#{ids[0]}")
@@ -215,16 +256,18 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
     assert over[0] <= 1 and over[1] <= 1, over
 
 
-def test_published_bounds_follow_delta_r_and_are_withheld_for_other_flights(page):
+def test_published_bounds_follow_delta_r_at_the_files_envelope(page):
     base = _base(page)
     rng = np.random.default_rng(13)
     for _ in range(4):
         km = float(f"{rng.uniform(0.5, 40):.4g}")
         _set(page, "delta_r", f"{km:g}", "km")
-        assert page.locator("table.calc-envelope").get_attribute("data-state") == "ok"
+        table = page.locator("table.calc-envelope")
+        assert table.get_attribute("data-state") == "ok" and table.get_attribute("data-source") == "file"
         q = base.with_overrides(delta_r=km * 1000.0)
         rows = _rows(page, "calc-envelope")
         assert list(rows) == list(spec.ROW_KEYS)
+        eb = envelope.envelope_bounds(q)
         for key in spec.ROW_KEYS:
             for col, ref in (("published", spec.bound(key, q)), ("recommended", budget.bounds(q)[key])):
                 got = float(rows[key][col]["value"])
@@ -232,19 +275,90 @@ def test_published_bounds_follow_delta_r_and_are_withheld_for_other_flights(page
             number, unit = spec.in_unit(key, spec.bound(key, q))
             assert rows[key]["unit"]["text"] == unit
             assert float(rows[key]["published"]["text"]) == pytest.approx(number, rel=5e-3)
+            assert rows[key]["governing"]["text"] == eb[(key, q.horizon)].governing.describe()
         assert f"{km:g} km" in page.locator("table.calc-envelope caption").text_content()
-    # a flight input the envelope search did not fly: no number, the reason instead
-    _set(page, "outage", "25", "min")
-    table = page.locator("table.calc-envelope")
-    assert table.get_attribute("data-state") == "stale"
-    assert "GNSS outage" in table.locator("caption").text_content()
-    assert "python -m derivations table" in table.locator("caption").text_content()
-    assert all("value" not in cell or cell["value"] is None
-               for row in _rows(page, "calc-envelope").values()
-               for col, cell in row.items() if col in ("published", "recommended"))
-    # back to the file's outage (typed in seconds): the numbers return
-    _set(page, "outage", f"{base.outage:g}", "s")
-    assert table.get_attribute("data-state") == "ok"
+
+
+ENVELOPE_UNITS = {**INPUTS, **explore.ENVELOPE_QUANTITIES}
+
+
+def _typed_envelope(rng, base):
+    """A random envelope inside the ranges that the parameter file accepts, as a
+    reader types it: ``(q, quantities {field: (text, unit shown)}, choices {field: text})``."""
+    from test_envelope_js import random_envelope
+    q = random_envelope(rng, base)
+    quantities, si = {}, {}
+    for field in ("delta_r", "outage", "bank", "turn_angle", "delta_v", "speed", "speed_min", "margin"):
+        value = rng.uniform(1000.0, 20000.0) if field == "delta_r" else getattr(q, field)
+        shown, pint_unit = ENVELOPE_UNITS[field][1][rng.integers(len(ENVELOPE_UNITS[field][1]))]
+        text = f"{Q_(value, _si_unit(field)).to(pint_unit).magnitude:.5g}"
+        quantities[field] = (text, shown)
+        si[field] = Q_(float(text), pint_unit).to(_si_unit(field)).magnitude
+    choices = {f: str(getattr(q, f)).lower() for f in explore.ENVELOPE_CHOICES}
+    q = dataclasses.replace(q, **si, horizon=str(rng.choice(params.HORIZONS)))
+    return q, quantities, choices
+
+
+def test_the_page_searches_a_typed_envelope_as_python_does(page):
+    rng = np.random.default_rng(22)
+    base = _base(page)
+    done = 0
+    while done < 3:
+        q, quantities, choices = _typed_envelope(rng, base)
+        if not _flyable(q):
+            continue                 # the typed text moved a value across a relation
+        done += 1
+        # as a reader: the speed range first wide open, so that no step is refused
+        _set(page, "speed", "700", "m/s")
+        _set(page, "speed_min", "30", "m/s")
+        for field, value in choices.items():
+            _choose(page, field, value)
+        for field in ("delta_r", "outage", "bank", "turn_angle", "delta_v", "speed_min", "margin", "speed"):
+            _set(page, field, *quantities[field])
+        page.locator("div.spec-calculator select[id$='-horizon']").select_option(q.horizon)
+        assert page.locator("div.spec-calculator").get_attribute("data-state") == "ok", \
+            page.locator(".calc-message").text_content()
+        assert _searched(page) == "ok"
+        table = page.locator("table.calc-envelope")
+        assert table.get_attribute("data-source") == "search"
+        rows = _rows(page, "calc-envelope")
+        eb = envelope.envelope_bounds(q)
+        for key in spec.ROW_KEYS:
+            rb = eb[(key, q.horizon)]
+            got = float(rows[key]["published"]["value"])
+            assert abs(got / rb.bound - 1) <= 1e-6, (q, key, got, rb.bound)
+            assert rows[key]["governing"]["text"] == rb.governing.describe(), (q, key)
+            # the joint limits are the Python allocation's: withheld at another envelope
+            assert "value" not in rows[key]["recommended"] or rows[key]["recommended"]["value"] is None
+        caption = table.locator("caption").text_content()
+        assert "python -m derivations table" in caption and "searched in this page" in caption
+        # the address holds the envelope: opened again, the same table
+        shown = _rows(page, "calc-envelope")
+        _goto(page, _address(page).split("?")[1])
+        assert _searched(page) == "ok"
+        assert _rows(page, "calc-envelope") == shown
+
+
+def test_a_relation_of_the_envelope_that_does_not_hold_is_named(page):
+    _searched(page)
+    good = _rows(page, "calc-envelope")
+    message = page.locator("div.spec-calculator .calc-message")
+    # the smallest speed above the largest
+    _set(page, "speed_min", "500", "m/s")
+    assert page.locator("div.spec-calculator").get_attribute("data-state") == "error"
+    assert "flight.speed_min" in message.text_content() and "flight.speed" in message.text_content()
+    assert page.locator("input[data-field='speed_min']").get_attribute("aria-invalid") == "true"
+    assert _rows(page, "calc-envelope") == good
+    _set(page, "speed_min", "200", "m/s")
+    # a speed change the speed range cannot hold
+    _set(page, "delta_v", "300", "m/s")
+    assert "manoeuvres.delta_v" in message.text_content() and "speed range" in message.text_content()
+    _choose(page, "speed_changes", "0")            # no speed change: dV is not flown
+    assert page.locator("div.spec-calculator").get_attribute("data-state") == "ok"
+    # a choice the address cannot give
+    _goto(page, "turns=5")
+    assert page.locator("div.spec-calculator").get_attribute("data-state") == "error"
+    assert all(w in message.text_content() for w in ("manoeuvres.turns", "5", "1, 2, 3"))
 
 
 def _query(url: str) -> dict:
@@ -283,8 +397,9 @@ def test_the_address_holds_the_inputs_and_restores_them(page):
     for e in spec.single_table(q):
         got = float(rows[e.key]["bound"]["value"])
         assert abs(got - e.spec) <= 1e-9 * abs(e.spec), (e.key, got, e.spec)
-    # the bank is a flight input: the published bounds are withheld, as when typed
-    assert page.locator("table.calc-envelope").get_attribute("data-state") == "stale"
+    # the bank is a flight input: the page searches that envelope, as when typed
+    assert _searched(page) == "ok"
+    assert page.locator("table.calc-envelope").get_attribute("data-source") == "search"
     # a change is written into the address (and the link), Sphinx's key kept
     _set(page, "delta_r", "5", "km")
     got = _query(_address(page))
