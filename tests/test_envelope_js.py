@@ -12,6 +12,11 @@ The blocks it reads are generated (``generated_linear_model.js``,
 ``codegen --check``); the roll ramp's heading it uses is derived by SymPy and
 equals the flight profiles' (``trajectories.turn``).
 
+The random rows of the page (``random_rows.js``, on
+``generated_random_variance.js``: the Gauss–Markov closed form in decimal.js,
+bundled, as the Python module evaluates it in mpmath) give the Python single
+bounds within 1e-9 across outages, readings and correlation times.
+
 Skips when Node is missing (tools/install_system_deps.sh installs it).
 """
 from __future__ import annotations
@@ -138,6 +143,37 @@ def test_the_roll_ramp_the_search_flies_is_the_flight_profiles():
         seg = tr.turn(tr.turn_ramps(bank, rate, V, g) + 0.1, bank, rate, V, g)
         _, psi, roll = seg.profile(np.array([0.5 * bank / rate]), V, 0.0)
         assert f(float(roll[0]), g, V, rate) == pytest.approx(float(psi[0]), rel=1e-13)
+
+
+@needs_node
+def test_the_javascript_random_rows_give_the_python_bounds():
+    # the file's random rows, and outages, readings and correlation times across their
+    # ranges: the Gauss-Markov rows in decimal.js (the closed form cancels)
+    from derivations.specification import random_rows as RR
+    from derivations.theory.random_errors import ROWS
+    base = params.load()
+    sets = [base] + [dataclasses.replace(base, outage=t, random_reading=r, random_tau_gyro=tau,
+                                         random_tau_accel=0.7 * tau)
+                     for t, r, tau in ((10.0, "R95", 3600.0), (25.0, "CEP", 360000.0), (60.0, "1sigma-per-axis", 10.0),
+                                       (600.0, "CEP", 36000.0), (2700.0, "R95", 3600.0))]
+    rows = [{"key": k, "sensor": v[0], "process": v[1]} for k, v in ROWS.items()]
+    P = [{"delta_r": q.delta_r, "outage": q.outage, "reading": q.random_reading, "tau_gyro": q.random_tau_gyro,
+          "tau_accel": q.random_tau_accel, "radius": q.radius, "gravity": q.gravity} for q in sets]
+    script = ("require('./_vendor/calculator/decimal.js'); require('./_vendor/calculator/generated_random_variance.js');"
+              "const RR = require('./_vendor/calculator/random_rows.js');"
+              "const [sets, rows] = JSON.parse(require('fs').readFileSync(0, 'utf8'));"
+              "process.stdout.write(JSON.stringify(sets.map((P) => RR.bounds(P, rows))));")
+    got = json.loads(_node(script, json.dumps([P, rows])))
+    for q, out in zip(sets, got):
+        for key in ROWS:
+            ref = RR.bound(key, q)
+            assert abs(out[key]["bound"] / ref - 1) <= 1e-9, (q.outage, q.random_reading, key, out[key], ref)
+            assert out[key]["k"] == pytest.approx(RR.k_factor(q.random_reading), rel=1e-14)
+
+
+def test_the_generated_javascript_random_variances_are_up_to_date():
+    assert codegen.RANDOM_JS_TARGET.read_text(encoding="utf-8") == codegen.render_random_variance_js(), \
+        "generated_random_variance.js is stale: run python -m derivations.codegen"
 
 
 def test_the_generated_javascript_linear_model_is_up_to_date():

@@ -229,8 +229,33 @@ def envelope_inputs(p: Parameters) -> dict:
         c = CHOICES[field]
         choices.append({"field": field, "section": c.section, "label": label,
                         "values": list(c.values)})
+    from ..specification.params import RANDOM_READINGS
+    # the random rows' reading (k of the 2-D Gaussian): the parameter file's
+    # random.probability_reading (the page's field random_reading)
+    choices.append({"field": "random_reading", "name": "probability_reading", "section": "random",
+                    "label": "random rows: probability reading", "values": list(RANDOM_READINGS)})
     return {"quantities": [_input_meta(f, label, units) for f, (label, units) in ENVELOPE_QUANTITIES.items()],
             "choices": choices}
+
+
+def random_live(p: Parameters) -> dict:
+    """What the page needs for the random rows (``random_rows.js``): each row's
+    sensor, process, label and datasheet unit (with the SI → datasheet factor),
+    the correlation times, the readings allowed, and, at the parameter file's
+    values, the single-error bounds per metre of δr and the joint fraction z of
+    the allocation (every random row at z times its single bound)."""
+    from ..specification import random_rows as RR
+    from ..specification.params import RANDOM_READINGS
+    from ..theory.random_errors import ROWS, UNIT_LABEL
+    z = budget.allocate(p).z
+    rows = []
+    for key, (sensor, process, si, ds, label) in ROWS.items():
+        rows.append({"key": key, "sensor": sensor, "process": process, "error": label,
+                     "unit": UNIT_LABEL[ds], "factor": RR.to_datasheet(key, 1.0),
+                     "single": float(f"{RR.bound(key, p) / p.delta_r:.12g}")})
+    return {"rows": rows, "tau_gyro": p.random_tau_gyro, "tau_accel": p.random_tau_accel,
+            "reading": p.random_reading, "readings": list(RANDOM_READINGS), "joint_fraction": float(z),
+            "outage": p.outage}
 
 
 def aided_checks(p: Parameters):
@@ -284,6 +309,7 @@ def live_envelope(p: Parameters) -> dict:
         "search": search_parameters(p),
         "inputs": envelope_inputs(p),
         "aided": aided_checks(p),
+        "random": random_live(p),
     }
 
 
@@ -314,6 +340,9 @@ class Calculator:
             f'<script src="{self.prefix}generated_bounds.js"></script>\n'
             f'<script src="{self.prefix}generated_linear_model.js"></script>\n'
             f'<script src="{self.prefix}envelope_search.js"></script>\n'
+            f'<script src="{self.prefix}decimal.js"></script>\n'
+            f'<script src="{self.prefix}generated_random_variance.js"></script>\n'
+            f'<script src="{self.prefix}random_rows.js"></script>\n'
             f'<script src="{self.prefix}calculator.js"></script>\n')
 
     def _repr_mimebundle_(self, include=None, exclude=None):

@@ -37,6 +37,7 @@ import pytest
 
 from derivations.book import explore
 from derivations.specification import budget, envelope, params, spec
+from derivations.specification import random_rows as RR
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/: the envelope sets
 from derivations.specification.params import Q_
@@ -77,8 +78,8 @@ def _choose(pg, field, value):
 
 def _searched(pg):
     """Wait for the page's envelope search of the inputs shown; its table's state."""
-    pg.wait_for_function("document.querySelector('table.calc-envelope').dataset.state !== 'computing'",
-                         timeout=120_000)
+    pg.wait_for_function("['calc-envelope', 'calc-random'].every((c) => "
+                         "document.querySelector(`table.${c}`).dataset.state !== 'computing')", timeout=120_000)
     return pg.locator("table.calc-envelope").get_attribute("data-state")
 
 
@@ -232,7 +233,7 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
     }""")
     # every input and its unit (the one-manoeuvre table's and the envelope's), the envelope's
     # choices, the horizon, the CSV, the link to these inputs, the plot's parameter
-    count = 2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.ENVELOPE_CHOICES) + 4
+    count = 2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.envelope_inputs(P)["choices"]) + 4
     assert len(info) == count and all(ok for _id, ok in info), info
     # Tab from the first field walks through every control in order
     ids = [i for i, _ in info]
@@ -277,6 +278,14 @@ def test_published_bounds_follow_delta_r_at_the_files_envelope(page):
             assert float(rows[key]["published"]["text"]) == pytest.approx(number, rel=5e-3)
             assert rows[key]["governing"]["text"] == eb[(key, q.horizon)].governing.describe()
         assert f"{km:g} km" in page.locator("table.calc-envelope caption").text_content()
+        # the random rows: each alone at k·max σ = δr, and at the allocation's common fraction
+        random = _rows(page, "calc-random")
+        assert list(random) == list(RR.ROW_KEYS)
+        for key in RR.ROW_KEYS:
+            for col, ref in (("single", RR.bound(key, q)), ("recommended", budget.bounds(q)[key])):
+                got = float(random[key][col]["value"])
+                assert abs(got - ref) <= 1e-9 * abs(ref), (km, key, col, got, ref)
+            assert random[key]["unit"]["text"] == RR.UNIT_LABEL[RR.ROWS[key][3]]
 
 
 ENVELOPE_UNITS = {**INPUTS, **explore.ENVELOPE_QUANTITIES}
@@ -295,7 +304,9 @@ def _typed_envelope(rng, base):
         quantities[field] = (text, shown)
         si[field] = Q_(float(text), pint_unit).to(_si_unit(field)).magnitude
     choices = {f: str(getattr(q, f)).lower() for f in explore.ENVELOPE_CHOICES}
-    q = dataclasses.replace(q, **si, horizon=str(rng.choice(params.HORIZONS)))
+    reading = str(rng.choice(params.RANDOM_READINGS))
+    choices["random_reading"] = reading
+    q = dataclasses.replace(q, **si, horizon=str(rng.choice(params.HORIZONS)), random_reading=reading)
     return q, quantities, choices
 
 
@@ -332,6 +343,12 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
             assert "value" not in rows[key]["recommended"] or rows[key]["recommended"]["value"] is None
         caption = table.locator("caption").text_content()
         assert "python -m derivations table" in caption and "searched in this page" in caption
+        # the random rows at the outage and probability reading typed, computed in the page
+        random = _rows(page, "calc-random")
+        for key in RR.ROW_KEYS:
+            got, ref = float(random[key]["single"]["value"]), RR.bound(key, q)
+            assert abs(got / ref - 1) <= 1e-6, (q.outage, q.random_reading, key, got, ref)
+            assert "value" not in random[key]["recommended"] or random[key]["recommended"]["value"] is None
         # the address holds the envelope: opened again, the same table
         shown = _rows(page, "calc-envelope")
         _goto(page, _address(page).split("?")[1])
