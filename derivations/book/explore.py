@@ -223,13 +223,12 @@ def envelope_inputs(p: Parameters) -> dict:
     """The envelope inputs' metadata: ``{"quantities": [...], "choices": [...]}``,
     each quantity as the generated inputs are (units with SI factors, the
     file's range), each choice with the values the parameter file allows."""
-    from ..specification.params import CHOICES
+    from ..specification.params import CHOICES, RANDOM_READINGS
     choices = []
     for field, label in ENVELOPE_CHOICES.items():
         c = CHOICES[field]
         choices.append({"field": field, "section": c.section, "label": label,
                         "values": list(c.values)})
-    from ..specification.params import RANDOM_READINGS
     # the random rows' reading (k of the 2-D Gaussian): the parameter file's
     # random.probability_reading (the page's field random_reading)
     choices.append({"field": "random_reading", "name": "probability_reading", "section": "random",
@@ -241,11 +240,10 @@ def envelope_inputs(p: Parameters) -> dict:
 def random_live(p: Parameters) -> dict:
     """What the page needs for the random rows (``random_rows.js``): each row's
     sensor, process, label and datasheet unit (with the SI → datasheet factor),
-    the correlation times, the readings allowed, and, at the parameter file's
+    the correlation times, the file's reading and outage, and, at the parameter file's
     values, the single-error bounds per metre of δr and the joint fraction z of
     the allocation (every random row at z times its single bound)."""
     from ..specification import random_rows as RR
-    from ..specification.params import RANDOM_READINGS
     from ..theory.random_errors import ROWS, UNIT_LABEL
     z = budget.allocate(p).z
     rows = []
@@ -254,8 +252,7 @@ def random_live(p: Parameters) -> dict:
                      "unit": UNIT_LABEL[ds], "factor": RR.to_datasheet(key, 1.0),
                      "single": float(f"{RR.bound(key, p) / p.delta_r:.12g}")})
     return {"rows": rows, "tau_gyro": p.random_tau_gyro, "tau_accel": p.random_tau_accel,
-            "reading": p.random_reading, "readings": list(RANDOM_READINGS), "joint_fraction": float(z),
-            "outage": p.outage}
+            "reading": p.random_reading, "joint_fraction": float(z), "outage": p.outage}
 
 
 def aided_checks(p: Parameters):
