@@ -131,6 +131,20 @@ def test_its_bounded_brent_search_is_scipys_step_for_step():
         assert (res.x, res.fun) == (x, fun), expr
 
 
+@needs_node
+def test_its_numbers_are_worded_as_pythons():
+    # the governing flights' wording: Python's format rounds an exact tie to even,
+    # JavaScript's toFixed up; 0.35 is not a tie (its float is below), 22.5 and 0.25 are
+    values = [(22.5, 0), (23.5, 0), (-2.5, 0), (0.35, 1), (0.25, 1), (0.75, 1), (137.49999999999997, 0),
+              (math.degrees(math.pi / 8), 0), (math.degrees(3 * 3.0 / 8), 0), (6.7, 1), (199.5, 0)]
+    script = ("require('./_vendor/calculator/generated_linear_model.js');"
+              "const ES = require('./_vendor/calculator/envelope_search.js');"
+              "const v = JSON.parse(require('fs').readFileSync(0, 'utf8'));"
+              "process.stdout.write(JSON.stringify(v.map(([x, d]) => ES.pyFixed(x, d))));")
+    got = json.loads(_node(script, json.dumps(values)))
+    assert got == [f"{x:.{d}f}" for x, d in values]
+
+
 def test_the_roll_ramp_the_search_flies_is_the_flight_profiles():
     import sympy as sp
 
