@@ -251,8 +251,14 @@ def random_live(p: Parameters) -> dict:
         rows.append({"key": key, "sensor": sensor, "process": process, "error": label,
                      "unit": UNIT_LABEL[ds], "factor": RR.to_datasheet(key, 1.0),
                      "single": float(f"{RR.bound(key, p) / p.delta_r:.12g}")})
+    a, a_r = budget.weights(p)
     return {"rows": rows, "tau_gyro": p.random_tau_gyro, "tau_accel": p.random_tau_accel,
-            "reading": p.random_reading, "joint_fraction": float(z), "outage": p.outage}
+            "reading": p.random_reading, "joint_fraction": float(z), "outage": p.outage,
+            # the conservative allocation's shape (budget.conservative): every row of the
+            # budget (the errors at the loss too) and the random rows
+            "shape": {"method": p.allocation_method, "rows": dict(zip(budget.KEYS, map(float, a))),
+                      "sum": float(a.sum()), "random": float(a_r), "rho_step": budget.RHO_STEP,
+                      "rho_max": budget._rho_max(p)}}
 
 
 def aided_checks(p: Parameters):

@@ -12,8 +12,8 @@ spec.allocated at the typed δr); at random envelopes typed in (every input of
 the envelope: the flight inputs, the speed range, margin, turns, reversals,
 speed changes, signs of dV, the reading) the page's own envelope search gives
 every published bound within 1e-6 of envelope.envelope_bounds at the same
-values, and the same governing flight, and the joint limits are withheld with
-the reason. Then: bad input (a relation of the envelope too) names the
+values, and the same governing flight, and the limits with every error at once
+are the conservative allocation's (budget.conservative), with the reason. Then: bad input (a relation of the envelope too) names the
 field and keeps the last good table; the downloaded CSV is the table shown; the plot has a curve per bound; every input
 is labelled and reachable with the keyboard; the calculator fits 800 px; the
 page's address holds the inputs, and opening it restores them (a value in it
@@ -265,6 +265,7 @@ def test_published_bounds_follow_delta_r_at_the_files_envelope(page):
         _set(page, "delta_r", f"{km:g}", "km")
         table = page.locator("table.calc-envelope")
         assert table.get_attribute("data-state") == "ok" and table.get_attribute("data-source") == "file"
+        assert table.get_attribute("data-joint") == "allocation"
         q = base.with_overrides(delta_r=km * 1000.0)
         rows = _rows(page, "calc-envelope")
         assert list(rows) == list(spec.ROW_KEYS)
@@ -334,13 +335,17 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
         assert table.get_attribute("data-source") == "search"
         rows = _rows(page, "calc-envelope")
         eb = envelope.envelope_bounds(q)
+        # with every error at once: the conservative allocation (the optimiser's is Python's,
+        # at the file's envelope only), every figure at the fraction budget.conservative gives
+        x, z = budget.conservative(q)
+        assert table.get_attribute("data-joint") == "conservative"
         for key in spec.ROW_KEYS:
             rb = eb[(key, q.horizon)]
             got = float(rows[key]["published"]["value"])
             assert abs(got / rb.bound - 1) <= 1e-6, (q, key, got, rb.bound)
             assert rows[key]["governing"]["text"] == rb.governing.describe(), (q, key)
-            # the joint limits are the Python allocation's: withheld at another envelope
-            assert "value" not in rows[key]["recommended"] or rows[key]["recommended"]["value"] is None
+            joint = float(rows[key]["recommended"]["value"])
+            assert abs(joint / (x[budget.KEYS.index(key)] * rb.bound) - 1) <= 1e-6, (q, key, joint)
         caption = table.locator("caption").text_content()
         assert "python -m derivations table" in caption and "searched in this page" in caption
         # the random rows at the outage and probability reading typed, computed in the page
@@ -348,7 +353,8 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
         for key in RR.ROW_KEYS:
             got, ref = float(random[key]["single"]["value"]), RR.bound(key, q)
             assert abs(got / ref - 1) <= 1e-6, (q.outage, q.random_reading, key, got, ref)
-            assert "value" not in random[key]["recommended"] or random[key]["recommended"]["value"] is None
+            joint = float(random[key]["recommended"]["value"])
+            assert abs(joint / (z * ref) - 1) <= 1e-6, (q.outage, key, joint, z * ref)
         # the address holds the envelope: opened again, the same table
         shown = _rows(page, "calc-envelope")
         _goto(page, _address(page).split("?")[1])
