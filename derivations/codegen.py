@@ -251,12 +251,6 @@ function _one_minus_cos(x) {
 """
 
 
-def input_range(field: str) -> dict:
-    """The allowed range of a parameter, SI (:func:`derivations.specification.params.input_range`)."""
-    from .specification.params import input_range as from_spec
-    return from_spec(field)
-
-
 def arg_fields() -> dict:
     """``{argument: [Parameters field, magnitude?]}``: what feeds each argument.
 
@@ -283,7 +277,6 @@ def metadata(exprs) -> dict:
     """What the calculator needs besides the functions, from the Python side."""
     from .book import explore
     from .specification import params, spec
-    from .specification.params import Q_
 
     rows = []
     for key in spec.ROW_KEYS:
@@ -301,15 +294,8 @@ def metadata(exprs) -> dict:
         rows.append({"key": key, "sensor": sensor, "error": error, "unit": unit,
                      "factor": float(factor), "si_unit": spec.SI_UNIT[key], "bound": bound,
                      "paper": f"{name}_paper" if f"{name}_paper" in exprs else None})
-    inputs = []
-    for field, (label, units) in explore.CALCULATOR_INPUTS.items():
-        entry = params.SPEC[field]
-        section, si_unit = ((entry[0], entry[1]) if isinstance(entry, tuple)
-                            else (entry.section, entry.unit))
-        inputs.append({"field": field, "section": section, "label": label, "si_unit": si_unit,
-                       "units": [[shown, float(Q_(1.0, pint_unit).to(si_unit).magnitude)]
-                                 for shown, pint_unit in units],
-                       "range": input_range(field)})
+    inputs = [explore.input_meta(field, label, units)
+              for field, (label, units) in explore.CALCULATOR_INPUTS.items()]
     return {"args": list(ARG_NAMES), "arg_fields": arg_fields(), "horizons": list(params.HORIZONS),
             "rows": rows, "inputs": inputs,
             "fields": [f for f in params.SPEC]}
@@ -617,6 +603,21 @@ def random_variance_expressions() -> dict:
     return out
 
 
+def _split_by_time(expr, t):
+    """``expr``'s common subexpressions split into those without ``t`` (computed once)
+    and those with it (in the loop over times): ``(const, loop, reduced)``."""
+    subs, (reduced,) = sp.cse([expr], symbols=sp.numbered_symbols("x"))
+    timed = {t}
+    const, loop = [], []
+    for sym, sub in subs:
+        if sub.free_symbols & timed:
+            loop.append((sym, sub))
+            timed.add(sym)
+        else:
+            const.append((sym, sub))
+    return const, loop, reduced
+
+
 def render_random_variance(exprs=None) -> str:
     """The text of derivations/generated/random_variance.py."""
     from sympy.printing.pycode import MpmathPrinter
@@ -644,13 +645,7 @@ def render_random_variance(exprs=None) -> str:
             lines.append(f"\ndef {name}(times, {', '.join(map(str, rest))}):")
             for a in rest:
                 lines.append(f"    {a} = mpmath.mpf({a})")
-            subs, (reduced,) = sp.cse([expr], symbols=sp.numbered_symbols("x"))
-            timed = {t}
-            const, loop = [], []
-            for sym, sub in subs:
-                (loop if sub.free_symbols & timed else const).append((sym, sub))
-                if sub.free_symbols & timed:
-                    timed.add(sym)
+            const, loop, reduced = _split_by_time(expr, t)
             for sym, sub in const:
                 lines.append(f"    {sym} = {mp_printer.doprint(sub)}")
             lines.append("    out = []")
@@ -745,31 +740,21 @@ def render_random_variance_js(exprs=None) -> str:
     for name, (kind, args, expr) in exprs.items():
         names.append(name)
         t = args[0]
-        if kind == "numpy":
-            lines.append(f"function {name}({', '.join(map(str, args))}) {{")
-            lines.append(f"  return {printer.doprint(expr)};")
-        elif kind == "mpmath":
+        if kind in ("numpy", "mpmath"):     # in floating point: no cancellation
             lines.append(f"function {name}({', '.join(map(str, args))}) {{")
             lines.append(f"  return {printer.doprint(expr)};")
         else:
             rest = args[1:]
             lines.append(f"function {name}(times, {', '.join(map(str, rest))}, D) {{")
-            vars_ = {a: f"{a}_" for a in rest}
             for a in rest:
                 lines.append(f"  const {a}_ = new D({a});")
-            subs, (reduced,) = sp.cse([expr], symbols=sp.numbered_symbols("x"))
-            timed = {t}
-            const, loop = [], []
-            for sym, sub in subs:
-                (loop if sub.free_symbols & timed else const).append((sym, sub))
-                if sub.free_symbols & timed:
-                    timed.add(sym)
+            const, loop, reduced = _split_by_time(expr, t)
+            known = {**{a: f"{a}_" for a in rest}, t: str(t), **{s: str(s) for s, _ in const + loop}}
             for sym, sub in const:
-                lines.append(f"  const {sym} = {_decimal_js(sub, {**vars_, **{s: str(s) for s, _ in const}})};")
+                lines.append(f"  const {sym} = {_decimal_js(sub, known)};")
             lines.append("  const out = [];")
             lines.append("  for (const time of times) {")
             lines.append(f"    const {t} = new D(time);")
-            known = {**vars_, t: str(t), **{s: str(s) for s, _ in subs}}
             for sym, sub in loop:
                 lines.append(f"    const {sym} = {_decimal_js(sub, known)};")
             lines.append(f"    out.push({_decimal_js(reduced, known)}.toNumber());")

@@ -203,7 +203,7 @@ def test_input_ranges_agree_with_the_parameter_checks():
     just outside fails it (so the calculator refuses what the CLI refuses)."""
     p = params.load()
     for field in params.SPEC:
-        r = codegen.input_range(field)
+        r = params.input_range(field)
         probes = []
         for end, inward in (("lo", 1), ("hi", -1)):
             v = r[end]

@@ -211,7 +211,10 @@ def search_parameters(p: Parameters) -> dict:
     return out
 
 
-def _input_meta(field: str, label: str, units) -> dict:
+def input_meta(field: str, label: str, units) -> dict:
+    """A number input of the calculator: its field, section, label, SI unit, the
+    units offered with their SI factors (pint), and the file's range (the
+    one-manoeuvre inputs in generated_bounds.js, the envelope's in the page)."""
     from ..specification.params import Q_, SPEC, input_range
     f = SPEC[field]
     return {"field": field, "section": f.section, "label": label, "si_unit": f.unit,
@@ -233,7 +236,7 @@ def envelope_inputs(p: Parameters) -> dict:
     # random.probability_reading (the page's field random_reading)
     choices.append({"field": "random_reading", "name": "probability_reading", "section": "random",
                     "label": "random rows: probability reading", "values": list(RANDOM_READINGS)})
-    return {"quantities": [_input_meta(f, label, units) for f, (label, units) in ENVELOPE_QUANTITIES.items()],
+    return {"quantities": [input_meta(f, label, units) for f, (label, units) in ENVELOPE_QUANTITIES.items()],
             "choices": choices}
 
 
