@@ -8,8 +8,9 @@
 #     FreeMono from fonts-freefont-otf; DejaVu as a fallback);
 #   * poppler-utils (pdftoppm, pdffonts) to look at the PDF;
 #   * chromium, driven by Playwright (pip) for tests/browser;
-#   * nodejs, which runs the in-browser calculator's envelope search and random rows
-#     for their drift check against Python (tests/test_envelope_js.py);
+#   * nodejs, which runs the in-browser calculator's envelope search, random rows,
+#     joint model and aided filter for their drift checks against Python
+#     (tests/test_envelope_js.py, tests/test_joint_js.py);
 #   * graphviz (dot), which draws the traceability page's needflow diagram
 #     (sphinx-needs' graphviz engine) for the HTML and the PDF: `make book`
 #     runs this script with --book-only.

@@ -211,6 +211,20 @@ def search_parameters(p: Parameters) -> dict:
     return out
 
 
+def joint_parameters(p: Parameters) -> dict:
+    """The parameters of the in-browser joint model (``joint_model.js``), SI: the
+    envelope search's, and what the errors at the loss and the random rows read
+    (the latitude and the Earth rate, the probability reading, the correlation
+    times, the random rows' sensor and process)."""
+    from ..common.constants import EARTH_RATE
+    from ..theory.random_errors import ROWS
+    out = search_parameters(p)
+    out.update(latitude=p.latitude, earth_rate=EARTH_RATE, reading=p.random_reading,
+               tau_gyro=p.random_tau_gyro, tau_accel=p.random_tau_accel,
+               random_rows=[{"key": k, "sensor": r[0], "process": r[1]} for k, r in ROWS.items()])
+    return out
+
+
 def input_meta(field: str, label: str, units) -> dict:
     """A number input of the calculator: its field, section, label, SI unit, the
     units offered with their SI factors (pint), and the file's range (the

@@ -66,6 +66,8 @@ from . import random_rows as RR
 from . import spec
 from .params import Parameters
 
+#: peaks within this fraction of the largest are ties: the first of them governs
+JOINT_TIE = 1e-9
 DET_KEYS = spec.ROW_KEYS
 RAND_KEYS = RR.ROW_KEYS
 ALL_KEYS = DET_KEYS + RAND_KEYS
@@ -280,7 +282,10 @@ def _joint(p: Parameters, figs: tuple, h: str, dt: float) -> Joint:
     g, u = batch.load(scale, 0.0)                                        # D(f, t) [m], worst u
     n = _random_radius(p, rand, times)
     total = g + n
-    col = int(np.argmax(total))
+    # the governing column: the first (in flight order) within JOINT_TIE of the
+    # largest (mirror flights tie but for rounding; the page's model picks the same)
+    top = float(total.max())
+    col = int(np.argmax(total >= top * (1.0 - JOINT_TIE)))
     fi = int(np.searchsorted(batch.starts, col, side="right") - 1)
     tm = batch.items[fi]
     # the earliest time δr is reached on any flight
@@ -305,7 +310,7 @@ def _joint(p: Parameters, figs: tuple, h: str, dt: float) -> Joint:
         for k in RAND_KEYS:
             contrib[k] = np.where(var > 0, nr * sig[k] ** 2 / np.where(var > 0, var, 1.0), 0.0)
     jj = col - s
-    peak = float(total[col])
+    peak = top
     keys = ALL_KEYS + INITIAL_KEYS
     shares = tuple((k, float(contrib[k][jj] / peak) if peak > 0 else 0.0) for k in keys)
     series = (tuple(float(x) for x in tm.time), tuple(float(x) for x in g[s:s + m]),
