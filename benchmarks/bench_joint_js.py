@@ -63,7 +63,6 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     p = params.load()
     P = explore.joint_parameters(p)
-    P["aided"] = {f.name: getattr(p.aided, f.name) for f in dataclasses.fields(p.aided)}
     rand = {k: v for k, v in FIGURES.items() if k in V.TYPED_KINDS}
     imu, _ = FF.convert({k: (v,) + V.TYPED_KINDS[k] for k, v in rand.items()}, p)
     print(f"load average {os.getloadavg()[0]:.2f}; repeat {args.repeat} (median)")

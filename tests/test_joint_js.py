@@ -112,10 +112,6 @@ def test_its_matrix_exponential_is_scipys():
         assert np.allclose(np.reshape(got, (7, 7)), want, rtol=1e-12, atol=1e-13 * np.abs(want).max())
 
 
-def _aided(q) -> dict:
-    return {f.name: getattr(q.aided, f.name) for f in dataclasses.fields(q.aided)}
-
-
 def _imu(rng):
     """An IMU as the filter models it, every field drawn (SI), some zero."""
     from derivations.specification import aided as AD
@@ -137,8 +133,7 @@ def test_the_javascript_aided_filter_leaves_the_pythons_state_at_the_loss():
     other = random_envelope(rng, base)
     other = dataclasses.replace(other, latitude=math.radians(rng.uniform(-70, 70)))
     cases = [(base, _imu(rng)), (base, _imu(rng)), (other, _imu(rng))]
-    payload = [{"P": {**explore.joint_parameters(q), "aided": _aided(q)},
-                "imu": dataclasses.asdict(imu)} for q, imu in cases]
+    payload = [{"P": explore.joint_parameters(q), "imu": dataclasses.asdict(imu)} for q, imu in cases]
     r = subprocess.run([NODE, str(ROOT / "tests" / "aided_js_runner.js")], input=json.dumps(payload),
                        capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert r.returncode == 0, r.stderr

@@ -215,13 +215,18 @@ def joint_parameters(p: Parameters) -> dict:
     """The parameters of the in-browser joint model (``joint_model.js``), SI: the
     envelope search's, and what the errors at the loss and the random rows read
     (the latitude and the Earth rate, the probability reading, the correlation
-    times, the random rows' sensor and process)."""
+    times, the random rows' sensor and process, the step of their grid), and the
+    aided section the filter flies (``aided_filter.js``; None when the file has none)."""
+    import dataclasses
+
     from ..common.constants import EARTH_RATE
     from ..theory.random_errors import ROWS
     out = search_parameters(p)
     out.update(latitude=p.latitude, earth_rate=EARTH_RATE, reading=p.random_reading,
                tau_gyro=p.random_tau_gyro, tau_accel=p.random_tau_accel,
-               random_rows=[{"key": k, "sensor": r[0], "process": r[1]} for k, r in ROWS.items()])
+               random_rows=[{"key": k, "sensor": r[0], "process": r[1]} for k, r in ROWS.items()],
+               rho_step=budget.RHO_STEP,
+               aided=dataclasses.asdict(p.aided) if p.aided is not None else None)
     return out
 
 
