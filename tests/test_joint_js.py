@@ -147,3 +147,65 @@ def test_the_javascript_aided_filter_leaves_the_pythons_state_at_the_loss():
             assert abs(got["residuals"][label] - want) <= 1e-6 * max(want, 1e-30), label
         k = RR.k_factor(q.random_reading)
         assert got["values"]["initial.heading"] == pytest.approx(k * res["heading"], rel=1e-6)
+
+
+def _verdicts(cases):
+    """The page's verdicts of ``cases`` [(parameters, product name or typed figures)]
+    under Node, beside Python's (verdict.for_product / for_figures)."""
+    from derivations.specification import budget as B
+    from derivations.specification import products as PD
+    D = explore.check_data(params.load())
+    payload = []
+    for q, what in cases:
+        alloc = B.bounds(q, None, q.horizon)
+        payload.append({"P": explore.joint_parameters(q), "horizon": q.horizon,
+                        "allocated": {k: (v if math.isfinite(v) else None) for k, v in alloc.items()},
+                        **({"product": what} if isinstance(what, str) else {"figures": what})})
+    r = subprocess.run([NODE, str(ROOT / "tests" / "verdict_js_runner.js")],
+                       input=json.dumps({"D": D, "cases": payload}), capture_output=True, text=True,
+                       cwd=ROOT, timeout=900)
+    assert r.returncode == 0, r.stderr
+    out = []
+    for (q, what), got in zip(cases, json.loads(r.stdout)):
+        v = (V.for_product(PD.find(what), q) if isinstance(what, str) else V.for_figures(what, q))
+        out.append((v, got))
+    return out
+
+
+def _same_verdict(v, got):
+    js = V.as_json(v)
+    assert got["word"] == v.word and got["meets"] == v.meets and got["conditional"] == v.conditional
+    assert got["sentence"] == js["verdict"]["sentence"]
+    assert got["missing"] == list(v.missing)
+    assert got["status"] == v.status
+    assert got["figure_rows"] == V.figure_rows(v)
+    assert got["scenario_rows"] == V.scenario_rows(v)
+    assert len(got["scenarios"]) == len(v.scenarios)
+    for g, s in zip(got["scenarios"], v.scenarios):
+        assert abs(g["peak"] / s.joint.peak - 1) <= 1e-6
+        assert (g["exact"], g["meets"], g["beyond"]) == (s.exact, s.meets, list(s.beyond))
+        assert g["flight"] == (s.joint.flight.describe() if s.joint.flight else None)
+        assert (g["time"], g["first_reach"], g["dominant"]) == (s.joint.time, s.joint.first_reach,
+                                                                 s.joint.dominant)
+    if v.achieved:
+        for k, want in v.achieved.values.items():
+            assert abs(got["achieved"][k] - want) <= 1e-6 * max(want, 1e-30), k
+
+
+@needs_node
+def test_the_javascript_verdict_of_products_is_predicts():
+    # a navigation-grade unit (meets), a tactical one, a MEMS one whose figures leave the model
+    p = params.load()
+    for v, got in _verdicts([(p, "HG9900"), (p, "STIM300"), (p, "MPU-6050")]):
+        _same_verdict(v, got)
+
+
+@needs_node
+def test_the_javascript_verdict_of_typed_figures_is_predicts():
+    rng = np.random.default_rng(3)
+    p = params.load()
+    full = {k: v for k, v in _figures(rng).items() if k not in V.INITIAL_KEYS}
+    some = {"gyro.drift": 2e-8, "accel.bias": 3e-4, "gyro.arw": 5e-7}      # figures missing
+    worst = dataclasses.replace(p, horizon="worst")
+    for v, got in _verdicts([(p, full), (worst, full), (p, some)]):
+        _same_verdict(v, got)

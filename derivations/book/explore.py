@@ -230,6 +230,43 @@ def joint_parameters(p: Parameters) -> dict:
     return out
 
 
+def check_data(p: Parameters, path=None) -> dict:
+    """What the page's check of an IMU (``verdict.js``) needs beside the joint model:
+    each row's label and display unit with its SI factor (``verdict.show``), the
+    small-error model's limits, the turn-on kinds the filter estimates, the
+    Gauss–Markov σ per Allan minimum, and every product of the products file as
+    the verdict reads it (each figure classified, ``verdict.classify``) and as
+    the filter models it (``filter_figures.convert``)."""
+    import dataclasses
+
+    from ..specification import filter_figures as FF
+    from ..specification import limits, products
+    from ..specification import random_rows as RR
+    from ..specification import verdict as V
+    display = {}
+    for k in V.ALL_KEYS + V.INITIAL_KEYS:
+        if k in V.RAND_KEYS:
+            factor, unit = RR.to_datasheet(k, 1.0), RR.UNIT_LABEL[RR.ROWS[k][3]]
+        else:
+            factor, unit = spec.in_unit(k, 1.0)
+        display[k] = {"label": V.label(k), "unit": unit, "factor": float(factor)}
+    prods = []
+    for pr in products.load(path):
+        judged = {}
+        for k in V.ALL_KEYS:
+            f = pr.figures.get(k)
+            j = V.classify(k, f.value, f.kind, f.statistic) if f else V.classify(k, None)
+            judged[k] = {"value": j.value, "kind": j.kind, "statistic": j.statistic,
+                         "used": j.used, "why": j.why}
+        imu, _ = FF.convert(pr.figures, p, pr.name)
+        prods.append({"name": pr.name, "manufacturer": pr.manufacturer, "judged": judged,
+                      "imu": {s: dataclasses.asdict(getattr(imu, s)) for s in ("gyro", "accel")}})
+    return {"display": display, "max_small_angle": limits.MAX_SMALL_ANGLE,
+            "max_small_ratio": limits.MAX_SMALL_RATIO, "turn_on": list(FF.TURN_ON),
+            "bias_rows": list(V.BIAS_ROWS), "typed_random": {k: list(v) for k, v in V.TYPED_KINDS.items()},
+            "sigma_per_B": float(FF.gauss_markov_factors()["sigma_per_B"]), "products": prods}
+
+
 def input_meta(field: str, label: str, units) -> dict:
     """A number input of the calculator: its field, section, label, SI unit, the
     units offered with their SI factors (pint), and the file's range (the
