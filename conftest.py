@@ -64,7 +64,8 @@ EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: fresh clone's late tier, 2026-12-24: test_rebuild 224 s, the browser's page check
 #: 135 s, the calculator's (its envelope searches, in the page and in Python) about
 #: 100 s, test_book 35 s, the rest under 20 s each)
-LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_calculator.py", "test_book.py")
+LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_calculator.py", "test_check_imu.py",
+                 "test_book.py")
 
 
 def pytest_configure(config):

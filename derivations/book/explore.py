@@ -13,11 +13,14 @@
   (the one-manoeuvre table's, :data:`CALCULATOR_INPUTS`, and the envelope's
   own, :data:`ENVELOPE_QUANTITIES` and :data:`ENVELOPE_CHOICES`), checks them
   against the file's ranges and relations, converts units with the generated
-  factors, and draws the tables, the plot and the CSV. Nothing runs in the
+  factors, and draws the tables, the plot and the CSV. Its check of an IMU runs
+  ``verdict.js`` on ``joint_model.js`` and ``aided_filter.js`` (the verdict of
+  :mod:`derivations.specification.verdict`) in a second worker, with the
+  products as :func:`check_live` carries them. Nothing runs in the
   notebook kernel: the kernel only writes the HTML (with the parameter file's
   values as the start values, its envelope search and joint limits,
-  :func:`live_envelope`, and the static table as the fallback); the PDF gets
-  the static table (the block's Markdown form).
+  :func:`live_envelope`, the check's data, and the static table as the
+  fallback); the PDF gets the static table (the block's Markdown form).
 * :func:`static_view` evaluates the one-manoeuvre table (``spec.single_table``) and a
   figure at given values (default: the parameter file's), deterministic, for
   the notebook's static cells.
@@ -267,6 +270,17 @@ def check_data(p: Parameters, path=None) -> dict:
             "sigma_per_B": float(FF.gauss_markov_factors()["sigma_per_B"]), "products": prods}
 
 
+def check_live(p: Parameters) -> dict:
+    """What the calculator's check of an IMU carries: :func:`check_data`, the joint
+    model's parameters beside the envelope search's (:func:`joint_parameters`), and
+    the allocation's limits on the errors at the loss per metre of δr (at the
+    parameter file's envelope, reading and margin: ``budget.bounds``)."""
+    allocated = budget.bounds(p)
+    joint = {k: v for k, v in joint_parameters(p).items() if k not in SEARCH_FIELDS + ("loss_turn",)}
+    return {**check_data(p), "joint": joint,
+            "initial": {k: float(f"{allocated[k] / p.delta_r:.12g}") for k in spec.INITIAL_KEYS}}
+
+
 def input_meta(field: str, label: str, units) -> dict:
     """A number input of the calculator: its field, section, label, SI unit, the
     units offered with their SI factors (pint), and the file's range (the
@@ -390,11 +404,12 @@ class Calculator:
     def html(self) -> str:
         defaults = json.dumps(_si_defaults(self.p), sort_keys=True)
         envelope = json.dumps(live_envelope(self.p), sort_keys=True, allow_nan=False)
+        check = json.dumps(check_live(self.p), sort_keys=True, allow_nan=False)
         fallback = self.frame.to_html(index=False, border=0)
         return (
             f'<link rel="stylesheet" href="{self.prefix}calculator.css">\n'
             f'<div class="spec-calculator" data-defaults="{html.escape(defaults)}" '
-            f'data-envelope="{html.escape(envelope)}" '
+            f'data-envelope="{html.escape(envelope)}" data-check="{html.escape(check)}" '
             f'data-horizon="{html.escape(self.p.horizon)}">\n'
             '<p class="calc-static-note">The specification at the parameter file\'s values '
             '(the live calculator needs JavaScript):</p>\n'
@@ -405,6 +420,9 @@ class Calculator:
             f'<script src="{self.prefix}decimal.js"></script>\n'
             f'<script src="{self.prefix}generated_random_variance.js"></script>\n'
             f'<script src="{self.prefix}random_rows.js"></script>\n'
+            f'<script src="{self.prefix}joint_model.js"></script>\n'
+            f'<script src="{self.prefix}aided_filter.js"></script>\n'
+            f'<script src="{self.prefix}verdict.js"></script>\n'
             f'<script src="{self.prefix}calculator.js"></script>\n')
 
     def _repr_mimebundle_(self, include=None, exclude=None):

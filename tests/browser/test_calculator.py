@@ -38,6 +38,7 @@ import pytest
 from derivations.book import explore
 from derivations.specification import budget, envelope, params, spec
 from derivations.specification import random_rows as RR
+from derivations.specification import verdict as V
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # tests/: the envelope sets
 from derivations.specification.params import Q_
@@ -232,8 +233,10 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
                                 : !!(root.querySelector(`label[for="${c.id}"]`) || c.getAttribute('aria-label'))]);
     }""")
     # every input and its unit (the one-manoeuvre table's and the envelope's), the envelope's
-    # choices, the horizon, the CSV, the link to these inputs, the plot's parameter
-    count = 2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.envelope_inputs(P)["choices"]) + 4
+    # choices, the horizon, the CSV, the link to these inputs, the plot's parameter; the
+    # check of an IMU: its product and a figure of each row
+    count = (2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.envelope_inputs(P)["choices"])
+             + 4 + 1 + len(V.ALL_KEYS))
     assert len(info) == count and all(ok for _id, ok in info), info
     # Tab from the first field walks through every control in order
     ids = [i for i, _ in info]
