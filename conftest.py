@@ -61,11 +61,12 @@ EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: the longest modules of the late tier, first in the collection (in this order):
 #: --dist loadscope hands modules to the workers in collection order, so a long
 #: one collected last keeps one worker busy after the other has finished (a
-#: fresh clone's late tier, 2026-12-24: test_rebuild 224 s, the browser's page check
-#: 135 s, the calculator's (its envelope searches, in the page and in Python) about
-#: 100 s, test_book 35 s, the rest under 20 s each)
-LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_calculator.py", "test_check_imu.py",
-                 "test_book.py")
+#: fresh clone's late tier, 2026-12-24, 0dd18b0: test_rebuild 334 s, the browser's page
+#: check 194 s, the page's joint model, filter and verdict under Node 122 s, the
+#: calculator's 59 s, test_book 54 s, the check of an IMU in Chromium 51 s, the rest
+#: under 30 s each)
+LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_joint_js.py", "test_calculator.py",
+                 "test_book.py", "test_check_imu.py")
 
 
 def pytest_configure(config):

@@ -9,7 +9,8 @@ same values: the word, the sentence, every figure's status and the figure
 rows, the peak ratio within 1e-6. At an envelope typed in, the limits are the
 conservative allocation's (``budget.conservative_bounds``), which the page says,
 and the verdict the same as Python's with those limits. A bad figure is named
-in one line; nothing typed is named.
+in one line; nothing typed is named; inputs above that do not compute give no
+verdict (not one at their last good values).
 
 Skips, with the reason, when the book is not built or Playwright/Chromium is
 missing (tests/browser/conftest.py).
@@ -130,3 +131,8 @@ def test_a_bad_figure_is_named_and_nothing_typed_too(page):
     _type(page, {})
     got = _check(page)
     assert got["state"] == "error" and "type at least one figure" in got["message"]
+    # inputs above that do not compute: no verdict at their last good values
+    _type(page, {"gyro.drift": 1e-7})
+    page.locator("div.spec-calculator input[data-field='bank']").fill("abc")
+    got = _check(page)
+    assert got["state"] == "error" and "the inputs above do not compute" in got["message"]
