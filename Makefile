@@ -150,6 +150,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_strapdown.py
 	$(BIN)/python benchmarks/bench_envelope.py
 	$(BIN)/python benchmarks/bench_envelope_js.py
+	$(BIN)/python benchmarks/bench_allocation_js.py
 	$(BIN)/python benchmarks/bench_joint_js.py
 	$(BIN)/python benchmarks/bench_aided.py
 	$(BIN)/python benchmarks/bench_cli.py

@@ -56,7 +56,7 @@ BOOK_MODULES = {"test_book.py", "test_pdf.py", "test_rebuild.py", "test_reqif.py
                 "test_requirements.py", "test_trace.py", "test_course_editions.py",
                 # the page's JavaScript under Node, which the system install brings (it runs
                 # beside the early tier): after it, so that the drift check never skips
-                "test_envelope_js.py", "test_joint_js.py"}
+                "test_envelope_js.py", "test_joint_js.py", "test_allocation_js.py"}
 EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: the longest modules of the late tier, first in the collection (in this order):
 #: --dist loadscope hands modules to the workers in collection order, so a long
@@ -64,9 +64,11 @@ EARLY = os.environ.get("DERIVATIONS_TEST_PHASE") == "early"
 #: fresh clone's late tier, 2026-12-24, 0dd18b0: test_rebuild 334 s, the browser's page
 #: check 194 s, the page's joint model, filter and verdict under Node 122 s, the
 #: calculator's 59 s, test_book 54 s, the check of an IMU in Chromium 51 s, the rest
-#: under 30 s each)
-LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_joint_js.py", "test_calculator.py",
-                 "test_book.py", "test_check_imu.py")
+#: under 30 s each; since the page's own allocation the calculator's waits for it at
+#: three typed envelopes and the weighted method, and the allocation under Node,
+#: test_allocation_js, runs about 150 s here)
+LONGEST_FIRST = ("test_rebuild.py", "test_browser.py", "test_calculator.py", "test_joint_js.py",
+                 "test_allocation_js.py", "test_book.py", "test_check_imu.py")
 
 
 def pytest_configure(config):

@@ -48,9 +48,9 @@ def _node(runner, cases):
 
 
 def _clear():
-    """Every in-process cache of the joint model and the filter: each call cold."""
-    from derivations.specification import aided, budget, envelope, initial_errors
-    for mod in (V, budget, envelope, initial_errors, aided):
+    """Every in-process cache of the joint model, the filter and the budget: each call cold."""
+    from derivations.specification import aided, budget, envelope, initial_errors, random_rows
+    for mod in (V, budget, envelope, initial_errors, aided, random_rows):
         for name in dir(mod):
             f = getattr(mod, name)
             if hasattr(f, "cache_clear"):

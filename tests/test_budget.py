@@ -284,3 +284,29 @@ def test_cli_json_carries_the_initial_rows():
     for k, row in ini.items():
         assert row["allocated"] == pytest.approx(b[k], rel=1e-9) and row["allocated"] < row["spec"]
         assert row["verified"] is True and 0.9 <= row["simulated_peak_ratio"] <= 1.0
+
+
+@pytest.mark.parametrize("method", ["equal", "weighted"])
+def test_the_allocation_holds_between_the_grid_points_of_its_neighbours(method):
+    """At an envelope where the governing flight alone was not enough (found by the
+    page's allocation, whose path through the cutting planes crossed the flight):
+    each of the twelve flights with the largest load at the allocation, refined over
+    its turn angles and start as the allocation refines (envelope.refine_flight) and
+    flown at the fine step, stays within the allocation's limit. Refining the
+    governing flight alone left 1.001 (equal) and 1.007 (weighted) there."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_envelope_js import random_envelope
+    q = random_envelope(np.random.default_rng(2412), P)
+    a = BU.allocate(q, method, "outage")
+    x, z = np.asarray(a.x), a.z
+    fl = E.flights(q)
+    loads = [float(BU.terms(f, q, "outage").peak(x, z)[0].max()) for f in fl]
+
+    def start_top(g):
+        return max(0.0, q.outage - E.duration(g, q))
+    worst = 0.0
+    for i in np.argsort(loads)[::-1][:12]:
+        _, f = E.refine_flight(fl[i], q, lambda v: float(BU.terms(v, q, "outage").load(x, z)[0].max()),
+                               loads[i], start_top)
+        worst = max(worst, float(BU.terms(f, q, "outage", E.FINE_DT).load(x, z)[0].max()))
+    assert worst <= 1 + BU.REFINE_TOL, (method, worst)

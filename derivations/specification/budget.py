@@ -50,7 +50,9 @@ signs at every time of every enumerated flight, by the arcs of the sign
 pattern, no grid) for the most violated (f, t, u), add its cut, repeat until no
 cut is violated; then the governing joint flight is refined over its turn
 angles and start time (:func:`envelope.refine_flight`, as the published bounds
-are), evaluated again at the fine time step, and the allocation scaled to
+are), and with it the next largest of the enumerated flights
+(:data:`REFINE_FLIGHTS` in all: one second on the grid can be first between its grid
+points), evaluated again at the fine time step, and the allocation scaled to
 cover the largest peak found. Two shapes:
 
 * ``equal`` — the largest uniform scale λ of the published bounds' shape:
@@ -108,6 +110,19 @@ REFINE_TOL = 1e-4
 #: most cuts added per flight and round (the most violated times)
 CUTS_PER_FLIGHT = 3
 MAX_ROUNDS = 60
+#: the flights refined in each round of the refinement: the governing joint flight and
+#: the next largest of the enumerated ones (a flight second on the grid can be first
+#: between its grid points: at a random envelope, refining the governing flight alone
+#: left the allocation 0.1 % to 0.7 % over (1 − m)·δr on a neighbour's refinement)
+REFINE_FLIGHTS = 8
+#: the refinement of the joint flights compares loads to this many significant digits
+#: (envelope.refine_flight): the joint load sums every axis, in another order in the
+#: page (allocation.js), and differs from it in the twelfth digit; at ten, the
+#: searches of a worst-reading envelope parted there and refined to loads 1e-5 apart
+JOINT_COMPARE_DIGITS = 8
+#: the first cut of each row is at the first column within this of its largest
+#: (mirror flights tie but for rounding: the first, not the last bit, chooses)
+CUT_TIE = 1e-9
 
 
 # --------------------------------------------------------------------------
@@ -130,16 +145,25 @@ def _first_arc(C: np.ndarray):
     return order, s0
 
 
+#: the worst direction is the first arc (in crossing order) within this of the
+#: longest: two arcs can tie but for rounding (the velocity row's two axes, each the
+#: other turned by a right angle), and the direction of a cut must not hang on the
+#: last bit; the value is the longest's
+ARC_TIE = 1e-9
+
+
 def _best_arc(V: np.ndarray):
     """The longest of the arcs' sums ``V`` (n, T, 2) at every time: ``(value (T,),
-    its direction u (T, 2), the arc's index k (T,))``; u = (1, 0) where it is zero."""
+    its direction u (T, 2), the arc's index k (T,))``; u = (1, 0) where it is zero.
+    The direction and k are the first arc's within :data:`ARC_TIE` of the longest."""
     norm = np.hypot(V[..., 0], V[..., 1])
-    k = np.argmax(norm, axis=0)
+    value = norm.max(axis=0)
+    k = np.argmax(norm >= (1 - ARC_TIE) * value[None, :], axis=0)
     idx = np.arange(V.shape[1])
-    value = norm[k, idx]
     v = V[k, idx]
+    chosen = norm[k, idx]
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(value[:, None] > 0, v / value[:, None], np.array([1.0, 0.0]))
+        u = np.where(chosen[:, None] > 0, v / chosen[:, None], np.array([1.0, 0.0]))
     return value, u, k
 
 
@@ -558,7 +582,7 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
         else:
             z0 = 1.0
         g, u = batch.load(x0, z0)
-        c = int(np.argmax(g))
+        c = int(np.flatnonzero(g >= (1 - CUT_TIE) * g.max())[0])
         if g[c] > 0:
             add_col(c, u[c])
     x, z = converge()
@@ -577,24 +601,34 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
     def start_top(g):
         return max(0.0, p.outage - E.duration(g, p)) if h == "outage" else max(0.0, p.outage - 1.0)
 
-    # the governing joint flight, refined as the published bounds are (a cut on
-    # every refined flight above the limit), then at the fine time step
+    def leaders(x, z):
+        """The governing joint flight, then the largest others of the enumerated
+        flights (REFINE_FLIGHTS in all, largest first, the first among equals)."""
+        first = governing(x, z)
+        peaks = batch.worst(x, z)[0]
+        rest = [T[int(i)] for i in np.argsort(-peaks, kind="stable") if T[int(i)] is not first]
+        return [first] + rest[:REFINE_FLIGHTS - 1]
+
+    # the governing joint flight and the next largest, each refined as the published
+    # bounds are (a cut on every refined flight above the limit), then at the fine
+    # time step; the governing one's is the allocation's governing flight
     for _ in range(5):
-        tm0 = governing(x, z)
-        g0 = worst(x, z, tm0)[0]
-        g_ref, f_ref = E.refine_flight(tm0.flight, p,
-                                       lambda v: float(terms(v, p, h, dt).load(x, z)[0].max()),
-                                       g0, start_top)
-        f = f_ref
-        fine = terms(f, p, h, E.FINE_DT)
-        candidates = [fine] + ([terms(f_ref, p, h, dt)] if f_ref is not tm0.flight else [])
         added = False
-        for tm in candidates:
-            g, order, u = worst(x, z, tm)
-            if g > 1 + REFINE_TOL:
-                add(tm, int(order[0]), u[order[0]])
-                added = True
-            T.append(tm)
+        for rank, tm0 in enumerate(leaders(x, z)):
+            g0 = worst(x, z, tm0)[0]
+            g_ref, f_ref = E.refine_flight(tm0.flight, p,
+                                           lambda v: float(terms(v, p, h, dt).load(x, z)[0].max()),
+                                           g0, start_top, JOINT_COMPARE_DIGITS)
+            fine_ref = terms(f_ref, p, h, E.FINE_DT)
+            if rank == 0:
+                f, fine = f_ref, fine_ref
+            candidates = [fine_ref] + ([terms(f_ref, p, h, dt)] if f_ref is not tm0.flight else [])
+            for tm in candidates:
+                g, order, u = worst(x, z, tm)
+                if g > 1 + REFINE_TOL:
+                    add(tm, int(order[0]), u[order[0]])
+                    added = True
+                T.append(tm)
         if not added:
             break
         x, z = converge()

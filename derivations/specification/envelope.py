@@ -938,16 +938,20 @@ def comparable(x: float) -> float:
     return float(f"{x:.{COMPARE_DIGITS}g}")
 
 
-def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top) -> tuple:
+def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top,
+                  digits: int = None) -> tuple:
     """Local search around a flight for the largest ``value(flight)``: each turn
     angle, then the start time, coordinate-wise, by bounded scalar maximisation
-    (scipy) of the value to :data:`COMPARE_DIGITS` digits; a variant that cannot be
-    flown, or starts after the outage, counts 0.
+    (scipy) of the value to ``digits`` (:data:`COMPARE_DIGITS`) digits; a variant that
+    cannot be flown, or starts after the outage, counts 0.
 
     ``best_value`` is ``value(f)``; ``start_top(flight)`` is the latest start
     searched. Returns ``(best value, flight)``. Shared by the published bounds
-    (one row's peak) and the joint allocation (all rows at once).
+    (one row's peak) and the joint allocation (all rows at once, at
+    ``budget.JOINT_COMPARE_DIGITS``).
     """
+    def comparable(x):                  # the module's, to ``digits``
+        return float(f"{x:.{digits or COMPARE_DIGITS}g}")
     from scipy.optimize import minimize_scalar
     step = abs(p.turn_angle) / ANGLE_STEPS
 

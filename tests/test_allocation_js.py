@@ -1,0 +1,103 @@
+"""The drift check of the in-browser joint allocation against the Python one.
+
+``_vendor/calculator/allocation.js`` is a second implementation of
+:func:`derivations.specification.budget.allocate` (the unit's jointly sufficient
+fractions by cutting planes, the governing joint flight refined, the pull-back)
+and of :func:`derivations.specification.initial_errors.envelope_bounds` (the
+single-error bounds of the errors left at the loss, which the allocation
+scales), for the page's table at any envelope. Run under Node through the whole
+chain the page runs (the envelope search, the errors at the loss, the random rows'
+ρ(t), the allocation; the weighted method's linear programmes in HiGHS compiled
+to WebAssembly, ``linear_programme.js``, as scipy's ``linprog`` solves them with
+HiGHS), it must give every fraction, the peak and the deterministic peak within
+1e-6 of Python's, on the same governing flight at the same time, with the same
+number of linear programmes and cuts, at the parameter file's envelope (both
+methods; the paper's reading too) and at a random envelope (the weighted method,
+where the path through the cutting planes is longest; the equal method at random
+envelopes is checked through the page, tests/browser/test_calculator.py).
+
+Skips when Node is missing (tools/install_system_deps.sh installs it).
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derivations.book import explore
+from derivations.specification import budget as B
+from derivations.specification import initial_errors as IE
+from derivations.specification import params
+
+from test_envelope_js import random_envelope
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNNER = ROOT / "tests" / "allocation_js_runner.js"
+NODE = shutil.which("node")
+needs_node = pytest.mark.skipif(NODE is None, reason="node is not installed (tools/install_system_deps.sh)")
+#: every weight of the weighted method (the parameter file's, when it has them)
+WEIGHTS = {k: 1.0 for k in B.KEYS} | {"random": 1.0}
+
+
+def _run(cases) -> list:
+    r = subprocess.run([NODE, str(RUNNER)], input=json.dumps(cases), capture_output=True,
+                       text=True, cwd=ROOT, timeout=1200)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+def _compare(q: params.Parameters, runs):
+    """``runs``: (method, reading) pairs at the parameter set ``q``."""
+    unit = dataclasses.replace(q, delta_r=1.0, margin=0.0)
+    weights = dict(q.allocation_weights) or WEIGHTS
+    q = dataclasses.replace(q, allocation_weights=tuple(weights.items()))
+    cases = [{"P": explore.joint_parameters(unit), "method": m, "horizon": h, "margin": q.margin,
+              "weights": weights} for m, h in runs]
+    ib = IE.envelope_bounds(unit)
+    for case, got in zip(cases, _run(cases)):
+        m, h = case["method"], case["horizon"]
+        py, js = B.allocate(q, m, h), got["allocation"]
+        where = (m, h, q)
+        for key in IE.ROW_KEYS:
+            row = got["initial"][key][h]
+            assert abs(row["peak_per_unit"] / ib[(key, h)].peak_per_unit - 1) <= 1e-6, (where, key)
+            assert row["governing"]["describe"] == ib[(key, h)].governing.describe(), (where, key)
+        assert (js["rounds"], js["cuts"], js["flights"]) == (py.rounds, py.cuts, py.flights), where
+        assert abs(js["z"] / py.z - 1) <= 1e-6, where
+        assert np.allclose(js["x"], py.x, rtol=1e-6, atol=0), where
+        assert np.allclose(js["x_conservative"], py.x_conservative, rtol=1e-9, atol=0), where
+        assert abs(js["peak"] - py.peak) <= 1e-6 and js["peak"] <= 1 + 1e-12, where
+        assert abs(js["deterministic_peak"] - py.deterministic_peak) <= 1e-6, where
+        assert abs(js["random_peak"] - py.random_peak) <= 1e-6, where
+        assert js["governing"]["describe"] == py.governing.describe(), where
+        assert js["governing_time"] == py.governing_time, where
+
+
+@needs_node
+def test_the_javascript_allocation_is_the_pythons_at_the_parameter_files_envelope():
+    _compare(params.load(), [("equal", "outage"), ("weighted", "outage"), ("equal", "worst")])
+
+
+@needs_node
+def test_the_javascript_allocation_is_the_pythons_at_a_random_envelope():
+    # (the equal method at random envelopes: tests/browser/test_calculator.py, through the page)
+    q = random_envelope(np.random.default_rng(2412), params.load())
+    _compare(q, [("weighted", "outage")])
+
+
+def test_the_vendored_solver_is_highs_js_as_published():
+    """highs_wasm.js carries the package's WebAssembly binary, byte for byte (the
+    sha256 it names is the one tools/vendor_highs.sh read from npm's tarball)."""
+    text = (ROOT / "_vendor" / "calculator" / "highs_wasm.js").read_text()
+    named = re.search(r"sha256 ([0-9a-f]{64})", text).group(1)
+    data = re.search(r'HIGHS_WASM = "([A-Za-z0-9+/=]+)"', text).group(1)
+    import base64
+    assert hashlib.sha256(base64.b64decode(data)).hexdigest() == named
+    assert named == "f13134e3e335e7bad984ff12abeb41e86e0eeeb1752ae8a85322cc6839df8acd"
