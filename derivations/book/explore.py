@@ -306,6 +306,9 @@ def envelope_inputs(p: Parameters) -> dict:
     # random.probability_reading (the page's field random_reading)
     choices.append({"field": "random_reading", "name": "probability_reading", "section": "random",
                     "label": "random rows: probability reading", "values": list(RANDOM_READINGS)})
+    # how δr is shared with every error at once (budget.METHODS; the weights: allocation_live)
+    choices.append({"field": "allocation_method", "section": "allocation", "where": "allocation.method",
+                    "label": "allocation with every error at once", "values": list(budget.METHODS)})
     return {"quantities": [input_meta(f, label, units) for f, (label, units) in ENVELOPE_QUANTITIES.items()],
             "choices": choices}
 
@@ -316,6 +319,8 @@ def random_live(p: Parameters) -> dict:
     the correlation times, the file's reading and outage, and, at the parameter file's
     values, the single-error bounds per metre of δr and the joint fraction z of
     the allocation (every random row at z times its single bound)."""
+    import dataclasses
+
     from ..specification import random_rows as RR
     from ..theory.random_errors import ROWS, UNIT_LABEL
     z = budget.allocate(p).z
@@ -331,7 +336,11 @@ def random_live(p: Parameters) -> dict:
             # budget (the errors at the loss too) and the random rows
             "shape": {"method": p.allocation_method, "rows": dict(zip(budget.KEYS, map(float, a))),
                       "sum": float(a.sum()), "random": float(a_r), "rho_step": budget.RHO_STEP,
-                      "rho_max": budget._rho_max(p)}}
+                      "rho_max": budget._rho_max(p),
+                      # ρ(t) on budget.RHO_STEP's grid at the file's outage (the optimiser's
+                      # allocation in the page reads it there; random_rows.rhoTable elsewhere)
+                      "rho_table": [list(map(float, v)) for v in budget._rho_table(
+                          dataclasses.replace(p, source=""))]}}
 
 
 def aided_checks(p: Parameters):
@@ -342,6 +351,41 @@ def aided_checks(p: Parameters):
         return None
     return {"flown": a.flown, "loss": a.loss, "bank": a.bank, "turn_angle": a.turn_angle,
             "turn_interval": a.turn_interval, "duration": a.duration}
+
+
+def allocation_live(p: Parameters) -> dict:
+    """The allocation's inputs in the page: the method (``budget.METHODS``, the file's
+    first) and a weight per row of ``params.ALLOCATION_KEYS`` with its label and the
+    file's range (0, 1e6] (the file's weights; 1 each when it has none)."""
+    from ..specification.params import ALLOCATION_KEYS
+    weights = dict(p.allocation_weights) or {k: 1.0 for k in ALLOCATION_KEYS}
+
+    def label(k):
+        return "random rows" if k == "random" else " ".join(spec.LABEL[k])
+    return {"method": p.allocation_method, "methods": list(budget.METHODS),
+            "weights": [{"key": k, "label": f"weight: {label(k)}", "value": float(weights[k])}
+                        for k in ALLOCATION_KEYS],
+            "weight_range": [0.0, 1e6]}
+
+
+def initial_live(p: Parameters) -> dict:
+    """The errors left at the loss as rows of the page's envelope table: label, display
+    unit and SI factor, and at the parameter file's envelope the single-error bound of
+    both readings per metre of δr (linear: without the margin), its governing flight,
+    and the allocation's limit per metre (``budget.bounds``)."""
+    from ..specification import envelope
+    from ..specification import initial_errors as IE
+    allocated = budget.bounds(p)
+    ib = IE.envelope_bounds(p)
+    out = {}
+    for k in spec.INITIAL_KEYS:
+        factor, shown_unit = spec.in_unit(k, 1.0)
+        out[k] = {"sensor": spec.LABEL[k][0], "error": spec.LABEL[k][1], "unit": shown_unit,
+                  "factor": float(factor), "recommended": float(f"{allocated[k] / p.delta_r:.12g}"),
+                  "search": {h: {"linear": float(f"{ib[(k, h)].linear_bound / p.delta_r:.12g}"),
+                                 "governing": ib[(k, h)].governing.describe()}
+                             for h in envelope.HORIZONS}}
+    return out
 
 
 def live_envelope(p: Parameters) -> dict:
@@ -357,7 +401,10 @@ def live_envelope(p: Parameters) -> dict:
     and the governing flights, and multiplies them by the δr typed in. For
     any other envelope the page searches it itself (``envelope_search.js``,
     from :func:`search_parameters`); the joint limits are the Python
-    allocation's, carried for the file's envelope, reading and margin only.
+    allocation's, carried for the file's envelope, reading, margin and method,
+    and elsewhere the page's own (``allocation.js``, which reads the errors at
+    the loss, :func:`initial_live`, the file's ρ(t), ``random_live``, and the
+    allocation's inputs, :func:`allocation_live`).
     The envelope inputs' units and ranges (:func:`envelope_inputs`) and what
     the aided pattern needs to be flyable at another speed
     (:func:`aided_checks`) are carried too. (The per-metre values carry 12
@@ -386,6 +433,8 @@ def live_envelope(p: Parameters) -> dict:
         "inputs": envelope_inputs(p),
         "aided": aided_checks(p),
         "random": random_live(p),
+        "initial": initial_live(p),
+        "allocation": allocation_live(p),
     }
 
 
@@ -423,6 +472,9 @@ class Calculator:
             f'<script src="{self.prefix}joint_model.js"></script>\n'
             f'<script src="{self.prefix}aided_filter.js"></script>\n'
             f'<script src="{self.prefix}verdict.js"></script>\n'
+            f'<script src="{self.prefix}allocation.js"></script>\n'
+            f'<script src="{self.prefix}highs_module.js"></script>\n'
+            f'<script src="{self.prefix}linear_programme.js"></script>\n'
             f'<script src="{self.prefix}calculator.js"></script>\n')
 
     def _repr_mimebundle_(self, include=None, exclude=None):

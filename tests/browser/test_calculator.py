@@ -13,7 +13,10 @@ the envelope: the flight inputs, the speed range, margin, turns, reversals,
 speed changes, signs of dV, the reading) the page's own envelope search gives
 every published bound within 1e-6 of envelope.envelope_bounds at the same
 values, and the same governing flight, and the limits with every error at once
-are the conservative allocation's (budget.conservative), with the reason. Then: bad input (a relation of the envelope too) names the
+are first the conservative allocation's (budget.conservative), then the page's own
+optimiser's allocation, budget.bounds at those values within 1e-6 (the errors at the
+loss too, alone and allocated); the weighted method with a typed weight likewise (HiGHS
+in WebAssembly), its address and a bad weight named. Then: bad input (a relation of the envelope too) names the
 field and keeps the last good table; the downloaded CSV is the table shown; the plot has a curve per bound; every input
 is labelled and reachable with the keyboard; the calculator fits 800 px; the
 page's address holds the inputs, and opening it restores them (a value in it
@@ -37,6 +40,7 @@ import pytest
 
 from derivations.book import explore
 from derivations.specification import budget, envelope, params, spec
+from derivations.specification import initial_errors as IE
 from derivations.specification import random_rows as RR
 from derivations.specification import verdict as V
 
@@ -236,7 +240,7 @@ def test_inputs_are_labelled_keyboard_usable_and_fit_800px(page):
     # choices, the horizon, the CSV, the link to these inputs, the plot's parameter; the
     # check of an IMU: its product and a figure of each row
     count = (2 * (len(INPUTS) + len(explore.ENVELOPE_QUANTITIES)) + len(explore.envelope_inputs(P)["choices"])
-             + 4 + 1 + len(V.ALL_KEYS))
+             + len(explore.allocation_live(P)["weights"]) + 4 + 1 + len(V.ALL_KEYS))
     assert len(info) == count and all(ok for _id, ok in info), info
     # Tab from the first field walks through every control in order
     ids = [i for i, _ in info]
@@ -271,16 +275,20 @@ def test_published_bounds_follow_delta_r_at_the_files_envelope(page):
         assert table.get_attribute("data-joint") == "allocation"
         q = base.with_overrides(delta_r=km * 1000.0)
         rows = _rows(page, "calc-envelope")
-        assert list(rows) == list(spec.ROW_KEYS)
+        # the six rows, then the errors the aided filter leaves at the loss
+        assert list(rows) == list(budget.KEYS)
         eb = envelope.envelope_bounds(q)
-        for key in spec.ROW_KEYS:
-            for col, ref in (("published", spec.bound(key, q)), ("recommended", budget.bounds(q)[key])):
+        ib = IE.envelope_bounds(q)
+        for key in budget.KEYS:
+            alone = spec.bound(key, q) if key in spec.ROW_KEYS else ib[(key, q.horizon)].bound
+            for col, ref in (("published", alone), ("recommended", budget.bounds(q)[key])):
                 got = float(rows[key][col]["value"])
                 assert abs(got - ref) <= 1e-9 * abs(ref), (km, key, col, got, ref)
-            number, unit = spec.in_unit(key, spec.bound(key, q))
+            number, unit = spec.in_unit(key, alone)
             assert rows[key]["unit"]["text"] == unit
             assert float(rows[key]["published"]["text"]) == pytest.approx(number, rel=5e-3)
-            assert rows[key]["governing"]["text"] == eb[(key, q.horizon)].governing.describe()
+            governing = (eb if key in spec.ROW_KEYS else ib)[(key, q.horizon)].governing.describe()
+            assert rows[key]["governing"]["text"] == governing
         assert f"{km:g} km" in page.locator("table.calc-envelope caption").text_content()
         # the random rows: each alone at k·max σ = δr, and at the allocation's common fraction
         random = _rows(page, "calc-random")
@@ -336,33 +344,91 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
         assert _searched(page) == "ok"
         table = page.locator("table.calc-envelope")
         assert table.get_attribute("data-source") == "search"
+        # with every error at once: first the conservative allocation (budget.conservative),
+        # then the optimiser's, computed in the page (allocation.js in a worker)
+        x, z = budget.conservative(q)
+        if table.get_attribute("data-allocation") == "computing":
+            rows = _rows(page, "calc-envelope")
+            assert table.get_attribute("data-joint") == "conservative"
+            for key in spec.ROW_KEYS:
+                joint = float(rows[key]["recommended"]["value"])
+                ref = x[budget.KEYS.index(key)] * envelope.envelope_bounds(q)[(key, q.horizon)].bound
+                assert abs(joint / ref - 1) <= 1e-6, (q, key, joint)
+        _allocated(page)
+        assert table.get_attribute("data-joint") == "allocation"
         rows = _rows(page, "calc-envelope")
         eb = envelope.envelope_bounds(q)
-        # with every error at once: the conservative allocation (the optimiser's is Python's,
-        # at the file's envelope only), every figure at the fraction budget.conservative gives
-        x, z = budget.conservative(q)
-        assert table.get_attribute("data-joint") == "conservative"
+        allocated = budget.bounds(q)
         for key in spec.ROW_KEYS:
             rb = eb[(key, q.horizon)]
             got = float(rows[key]["published"]["value"])
             assert abs(got / rb.bound - 1) <= 1e-6, (q, key, got, rb.bound)
             assert rows[key]["governing"]["text"] == rb.governing.describe(), (q, key)
             joint = float(rows[key]["recommended"]["value"])
-            assert abs(joint / (x[budget.KEYS.index(key)] * rb.bound) - 1) <= 1e-6, (q, key, joint)
+            assert abs(joint / allocated[key] - 1) <= 1e-6, (q, key, joint, allocated[key])
+        # the errors the aided filter leaves at the loss: alone and with every error at once
+        ib = IE.envelope_bounds(q)
+        for key in IE.ROW_KEYS:
+            got = float(rows[key]["published"]["value"])
+            assert abs(got / ib[(key, q.horizon)].bound - 1) <= 1e-6, (q, key, got)
+            assert rows[key]["governing"]["text"] == ib[(key, q.horizon)].governing.describe(), (q, key)
+            assert abs(float(rows[key]["recommended"]["value"]) / allocated[key] - 1) <= 1e-6, (q, key)
         caption = table.locator("caption").text_content()
-        assert "python -m derivations table" in caption and "searched in this page" in caption
+        assert "computed in this page" in caption and "searched in this page" in caption
         # the random rows at the outage and probability reading typed, computed in the page
         random = _rows(page, "calc-random")
         for key in RR.ROW_KEYS:
             got, ref = float(random[key]["single"]["value"]), RR.bound(key, q)
             assert abs(got / ref - 1) <= 1e-6, (q.outage, q.random_reading, key, got, ref)
             joint = float(random[key]["recommended"]["value"])
-            assert abs(joint / (z * ref) - 1) <= 1e-6, (q.outage, key, joint, z * ref)
+            assert abs(joint / allocated[key] - 1) <= 1e-6, (q.outage, key, joint, allocated[key])
         # the address holds the envelope: opened again, the same table
         shown = _rows(page, "calc-envelope")
         _goto(page, _address(page).split("?")[1])
         assert _searched(page) == "ok"
+        _allocated(page)
         assert _rows(page, "calc-envelope") == shown
+
+
+def _allocated(pg):
+    """Wait for the page's own allocation of the inputs shown (or its failure)."""
+    pg.wait_for_function("['page', 'error', 'file'].includes(document.querySelector('table.calc-envelope')"
+                         ".dataset.allocation)", timeout=300_000)
+    assert pg.locator("table.calc-envelope").get_attribute("data-allocation") != "error", \
+        pg.locator("table.calc-envelope caption").text_content()
+
+
+def test_the_weighted_allocation_with_typed_weights_is_pythons(page):
+    """The weighted method with a weight typed: the page's allocation (HiGHS in
+    WebAssembly for its linear programmes) is budget.bounds at those weights; the
+    address holds the method and the weight; a bad weight is named."""
+    _searched(page)
+    weights = dict(P.allocation_weights)
+    weights["accel.bias"] = 3.0
+    _choose(page, "allocation_method", "weighted")
+    page.locator("input[data-weight='accel.bias']").fill("3")
+    _allocated(page)
+    table = page.locator("table.calc-envelope")
+    assert table.get_attribute("data-allocation") == "page"
+    q = dataclasses.replace(P, allocation_method="weighted", allocation_weights=tuple(weights.items()))
+    allocated = budget.bounds(q)
+    rows = _rows(page, "calc-envelope")
+    for key in budget.KEYS:
+        got = float(rows[key]["recommended"]["value"])
+        assert abs(got / allocated[key] - 1) <= 1e-6, (key, got, allocated[key])
+    random = _rows(page, "calc-random")
+    for key in RR.ROW_KEYS:
+        assert abs(float(random[key]["recommended"]["value"]) / allocated[key] - 1) <= 1e-6, key
+    assert "weighted method" in table.locator("caption").text_content()
+    assert "allocation_method=weighted" in _address(page) and "weight.accel.bias=3" in _address(page)
+    message = page.locator("div.spec-calculator .calc-message")
+    for text in ("0", "-1", "abc", "2e6"):
+        page.locator("input[data-weight='accel.bias']").fill(text)
+        assert page.locator("div.spec-calculator").get_attribute("data-state") == "error"
+        assert message.text_content().startswith(
+            f"Not recomputed: allocation.weights.accel.bias: \"{text}\" is not allowed; a weight is a "
+            "positive number up to 1e6"), message.text_content()
+        assert page.locator("input[data-weight='accel.bias']").get_attribute("aria-invalid") == "true"
 
 
 def test_a_relation_of_the_envelope_that_does_not_hold_is_named(page):

@@ -7,10 +7,12 @@ page's joint model and aided filter). It must be Python's (``verdict.for_figures
 and ``for_product``, the model of ``python -m derivations predict``) at the
 same values: the word, the sentence, every figure's status and the figure
 rows, the peak ratio within 1e-6. At an envelope typed in, the limits are the
-conservative allocation's (``budget.conservative_bounds``), which the page says,
-and the verdict the same as Python's with those limits. A bad figure is named
-in one line; nothing typed is named; inputs above that do not compute give no
-verdict (not one at their last good values).
+page's own optimiser's allocation there (``budget.bounds`` at those values),
+which the page says, and the verdict the same as Python's with those limits. A
+bad figure is named in one line; nothing typed is named; inputs above that do
+not compute give no verdict (not one at their last good values). The address
+holds the product or the typed figures, and opening it restores them (an
+unknown product is named).
 
 Skips, with the reason, when the book is not built or Playwright/Chromium is
 missing (tests/browser/conftest.py).
@@ -100,23 +102,21 @@ def test_a_product_gets_predicts_verdict(page):
     assert "optimiser's allocation" in got["caption"]
 
 
-def test_at_a_typed_envelope_the_limits_are_the_conservative_allocations(page):
+def test_at_a_typed_envelope_the_limits_are_the_pages_own_allocation(page):
     page.locator("div.spec-calculator input[data-field='bank']").fill("45")
-    page.wait_for_function("document.querySelector('table.calc-envelope').dataset.state === 'ok'",
-                           timeout=120_000)
+    # the page's optimiser's allocation over the typed envelope (the conservative one until then)
+    page.wait_for_function("document.querySelector('table.calc-envelope').dataset.allocation === 'page'",
+                           timeout=300_000)
     q = P.with_overrides(bank="45 deg")
     si = _type(page, {k: v for k, v in TYPED.items() if k != "accel.vrw"})     # one figure missing
     got = _check(page)
-    allocated = budget.conservative_bounds(q)
     typed = {k: si.get(k) for k in V.ALL_KEYS}
     ach = V.achieved(si, q)
     v = V.judge({k: V.classify(k, typed[k]) for k in V.ALL_KEYS}, q, "typed figures",
-                allocated=allocated, ach=ach)
-    # the errors at the loss have no limit in the page at another envelope
-    _same(got, v, initial=False)
-    for k in V.INITIAL_KEYS:
-        assert got["rows"][V.label(k)]["status"] == "no limit in the page"
-    assert "conservative allocation" in got["caption"]
+                allocated=budget.bounds(q), ach=ach)
+    # every limit, the errors at the loss too, is Python's allocation at the typed envelope
+    _same(got, v)
+    assert "computed in this page" in got["caption"]
 
 
 def test_a_bad_figure_is_named_and_nothing_typed_too(page):
@@ -136,3 +136,27 @@ def test_a_bad_figure_is_named_and_nothing_typed_too(page):
     page.locator("div.spec-calculator input[data-field='bank']").fill("abc")
     got = _check(page)
     assert got["state"] == "error" and "the inputs above do not compute" in got["message"]
+
+
+def test_the_address_holds_the_imu_and_opening_it_restores_it(page):
+    from urllib.parse import parse_qs, urlsplit
+
+    def query():
+        return {k: v[0] for k, v in parse_qs(urlsplit(page.url).query).items()}
+    page.locator("section.calc-check select").select_option("STIM300")
+    assert query().get("imu") == "STIM300"
+    si = _type(page, {"gyro.drift": 1e-7, "accel.bias": 2e-4})
+    typed = {k: page.locator(f"section.calc-check input[data-key='{k}']").input_value() for k in si}
+    got = query()
+    assert "imu" not in got and {k[4:]: v for k, v in got.items() if k.startswith("imu.")} == typed, got
+    # opened again: the figures in their fields, and the check gives their verdict
+    page.goto(page.url, wait_until="load")
+    page.wait_for_selector("div.spec-calculator[data-state='ok'] section.calc-check")
+    for k, text in typed.items():
+        assert page.locator(f"section.calc-check input[data-key='{k}']").input_value() == text
+    _same(_check(page), V.for_figures(si, P))
+    # a product the book does not list is named
+    page.goto(page.url.split("?")[0] + "?imu=NOPE", wait_until="load")
+    page.wait_for_selector("div.spec-calculator[data-state='ok'] section.calc-check[data-state='error']")
+    message = page.locator(".calc-check-message").text_content()
+    assert message.startswith('Not checked: imu: the address\'s "NOPE" is not one of the products'), message
