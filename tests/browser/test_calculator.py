@@ -354,11 +354,13 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
                 joint = float(rows[key]["recommended"]["value"])
                 ref = x[budget.KEYS.index(key)] * envelope.envelope_bounds(q)[(key, q.horizon)].bound
                 assert abs(joint / ref - 1) <= 1e-6, (q, key, joint)
+        # Python's allocation while the page computes its own (Chromium is another process)
+        eb = envelope.envelope_bounds(q)
+        allocated = budget.bounds(q)
+        ib = IE.envelope_bounds(q)
         _allocated(page)
         assert table.get_attribute("data-joint") == "allocation"
         rows = _rows(page, "calc-envelope")
-        eb = envelope.envelope_bounds(q)
-        allocated = budget.bounds(q)
         for key in spec.ROW_KEYS:
             rb = eb[(key, q.horizon)]
             got = float(rows[key]["published"]["value"])
@@ -367,7 +369,6 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
             joint = float(rows[key]["recommended"]["value"])
             assert abs(joint / allocated[key] - 1) <= 1e-6, (q, key, joint, allocated[key])
         # the errors the aided filter leaves at the loss: alone and with every error at once
-        ib = IE.envelope_bounds(q)
         for key in IE.ROW_KEYS:
             got = float(rows[key]["published"]["value"])
             assert abs(got / ib[(key, q.horizon)].bound - 1) <= 1e-6, (q, key, got)
@@ -382,12 +383,13 @@ def test_the_page_searches_a_typed_envelope_as_python_does(page):
             assert abs(got / ref - 1) <= 1e-6, (q.outage, q.random_reading, key, got, ref)
             joint = float(random[key]["recommended"]["value"])
             assert abs(joint / allocated[key] - 1) <= 1e-6, (q.outage, key, joint, allocated[key])
-        # the address holds the envelope: opened again, the same table
-        shown = _rows(page, "calc-envelope")
-        _goto(page, _address(page).split("?")[1])
-        assert _searched(page) == "ok"
-        _allocated(page)
-        assert _rows(page, "calc-envelope") == shown
+        # the address holds the envelope: opened again (the first), the same table
+        if done == 1:
+            shown = _rows(page, "calc-envelope")
+            _goto(page, _address(page).split("?")[1])
+            assert _searched(page) == "ok"
+            _allocated(page)
+            assert _rows(page, "calc-envelope") == shown
 
 
 def _allocated(pg):

@@ -104,16 +104,17 @@ def test_a_product_gets_predicts_verdict(page):
 
 def test_at_a_typed_envelope_the_limits_are_the_pages_own_allocation(page):
     page.locator("div.spec-calculator input[data-field='bank']").fill("45")
-    # the page's optimiser's allocation over the typed envelope (the conservative one until then)
-    page.wait_for_function("document.querySelector('table.calc-envelope').dataset.allocation === 'page'",
-                           timeout=300_000)
     q = P.with_overrides(bank="45 deg")
     si = _type(page, {k: v for k, v in TYPED.items() if k != "accel.vrw"})     # one figure missing
-    got = _check(page)
+    # Python's verdict while the page computes its allocation (Chromium is another process)
     typed = {k: si.get(k) for k in V.ALL_KEYS}
     ach = V.achieved(si, q)
     v = V.judge({k: V.classify(k, typed[k]) for k in V.ALL_KEYS}, q, "typed figures",
                 allocated=budget.bounds(q), ach=ach)
+    # the page's optimiser's allocation over the typed envelope (the conservative one until then)
+    page.wait_for_function("document.querySelector('table.calc-envelope').dataset.allocation === 'page'",
+                           timeout=300_000)
+    got = _check(page)
     # every limit, the errors at the loss too, is Python's allocation at the typed envelope
     _same(got, v)
     assert "computed in this page" in got["caption"]
