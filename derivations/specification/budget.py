@@ -587,14 +587,6 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
             add_col(c, u[c])
     x, z = converge()
 
-    def governing(x, z):
-        peaks = batch.worst(x, z)[0]
-        best = T[int(np.argmax(peaks))]
-        for tm in T[len(batch.items):]:
-            if worst(x, z, tm)[0] > worst(x, z, best)[0]:
-                best = tm
-        return best
-
     def peak_all(x, z):
         return max([float(batch.worst(x, z)[0].max())] + [worst(x, z, tm)[0] for tm in T[len(batch.items):]])
 
@@ -602,10 +594,17 @@ def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
         return max(0.0, p.outage - E.duration(g, p)) if h == "outage" else max(0.0, p.outage - 1.0)
 
     def leaders(x, z):
-        """The governing joint flight, then the largest others of the enumerated
-        flights (REFINE_FLIGHTS in all, largest first, the first among equals)."""
-        first = governing(x, z)
+        """The governing joint flight (the largest of the enumerated flights, or a
+        refined one above it), then the largest others of the enumerated flights
+        (REFINE_FLIGHTS in all, largest first, the first among equals): one pass of
+        the oracle over the enumerated flights serves both."""
         peaks = batch.worst(x, z)[0]
+        first = T[int(np.argmax(peaks))]
+        best = worst(x, z, first)[0]
+        for tm in T[len(batch.items):]:
+            g = worst(x, z, tm)[0]
+            if g > best:
+                first, best = tm, g
         rest = [T[int(i)] for i in np.argsort(-peaks, kind="stable") if T[int(i)] is not first]
         return [first] + rest[:REFINE_FLIGHTS - 1]
 
