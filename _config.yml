@@ -98,6 +98,9 @@ sphinx:
         color: "#DCB239"
         style: node
     needs_id_required: true
+    # a reference to a requirement shows its whole title (sphinx-needs cuts it
+    # at 30 characters: "The unit: horizontal positi...")
+    needs_role_need_max_title_length: -1
     # REQ- requirement, VER- verification, TC- test case (derivations.book.trace)
     needs_id_regex: "^(REQ|VER|TC)-[A-Z0-9-]+$"
     # sphinx-test-reports' test-case objects: [directive, type, title, prefix, colour, style]

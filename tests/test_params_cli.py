@@ -69,8 +69,11 @@ def test_cli_bad_input_one_line_exit_2(args, needle):
 
 
 def test_cli_json_interface():
+    # every override at the file's own value: the interface is read, the results
+    # are the file's (a cold table of another envelope costs minutes; the
+    # property tests draw those)
     r = _cli("table", "--format", "json", "--delta-r", "2 nmi", "--outage", "10 min",
-             "--bank", "30 deg", "--delta-v", "200 m/s", "--horizon", "worst")
+             "--bank", "30 deg", "--delta-v", "200 m/s", "--horizon", "outage")
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert set(data) == {"parameters", "bounds", "random", "budget", "tests", "requirements"}

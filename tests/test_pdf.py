@@ -158,3 +158,47 @@ def test_overfull_check_names_the_page_of_a_wide_and_of_a_tall_box(tmp_path):
 def test_the_built_pdf_has_no_overfull_box(tmp_path):
     run = _run_checker(tmp_path, _tex_text(), LOG.read_text(encoding="utf-8", errors="replace"))
     assert run.returncode == 0 and "no overfull box" in run.stdout, run.stdout + run.stderr
+
+
+# --------------------------------------------------------------------------
+# what a reader of the PDF saw cut or doubled (issue 37's table, last row)
+# --------------------------------------------------------------------------
+
+PDF = ROOT / "_build" / "latex" / "book.pdf"
+#: a symbol (one letter, then an underscore) at the end of a line: "N_" | "ω"
+SPLIT_SYMBOL = re.compile(r"(?:^|\s)[A-Za-zΑ-Ωα-ωϖ]_$", re.M)
+#: a requirement's title cut short where a page refers to it (sphinx-needs' default)
+CUT_TITLE = re.compile(r"\w\.\.\. \((?:REQ|VER)-[A-Z0-9-]+\)")
+
+
+def _pdf_text() -> str:
+    import shutil
+    import subprocess
+    if shutil.which("pdftotext") is None:
+        pytest.skip("no pdftotext (poppler-utils: tools/install_system_deps.sh)")
+    return subprocess.run(["pdftotext", "-layout", str(PDF), "-"], capture_output=True, text=True,
+                          check=True).stdout
+
+
+def test_the_pdf_readers_checks_find_what_they_look_for():
+    assert SPLIT_SYMBOL.search("Gyro angle random walk N_\n ω")
+    assert SPLIT_SYMBOL.search("misalignment a_\nmax")
+    assert not SPLIT_SYMBOL.search("tests/test_\nverification.py") and not SPLIT_SYMBOL.search("a_max\n")
+    assert CUT_TITLE.search("The unit: horizontal positi... (REQ-UNIT)")
+    assert not CUT_TITLE.search("The unit: horizontal position error within δr (REQ-UNIT)")
+
+
+@pytest.mark.skipif(not PDF.is_file(), reason="no _build/latex/book.pdf: run `make pdf` (make test does)")
+def test_no_symbol_split_no_title_cut_no_doubled_unit_in_the_pdf():
+    text = _pdf_text()
+    splits = [text[max(0, m.start() - 40):m.end() + 5] for m in SPLIT_SYMBOL.finditer(text)]
+    assert not splits, splits[:5]
+    assert not CUT_TITLE.findall(text)
+    assert not re.findall(r"\bkm\s+km\b", text)
+
+
+@pytest.mark.skipif(not (HTML / "notebooks").is_dir(), reason="no _build/html: run `make book`")
+def test_no_requirement_title_is_cut_in_the_html():
+    cut = {p.name: CUT_TITLE.findall(re.sub(r"<[^>]+>", "", p.read_text(encoding="utf-8")))
+           for p in HTML.rglob("*.html")}
+    assert not {k: v for k, v in cut.items() if v}

@@ -131,3 +131,18 @@ def test_a_bad_json_is_one_line_and_exit_2(tmp_path):
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "--json" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "specification.tex").exists()
+
+
+def test_the_html_book_links_the_edition_beside_it():
+    """The landing page and Part I's opening link the edition, and the file the
+    link names is the one built (tools/build_spec_edition.sh copies it)."""
+    _need_pdf()
+    html = ROOT / "_build" / "html"
+    if not (html / "book" / "intro.html").exists():
+        pytest.skip("no HTML book: make book")
+    copy = html / "_static" / "specification.pdf"
+    assert copy.read_bytes() == PDF.read_bytes()
+    for page in ("book/intro.html", "book/part_specification.html"):
+        hrefs = re.findall(r'href="([^"#?]*specification\.pdf)"', (html / page).read_text(encoding="utf-8"))
+        assert hrefs, f"{page} does not link the specification edition"
+        assert all(((html / page).parent / h).resolve() == copy.resolve() for h in hrefs)

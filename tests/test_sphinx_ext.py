@@ -89,3 +89,16 @@ def test_table_height_grows_with_wrapped_lines():
     three_lines = [[(10.0, 250.0), (10.0, 50.0)]] * 10
     assert SX.table_height(three_lines, w) == pytest.approx(
         SX.table_height(one_line, w) + 10 * 2 * SX.LINE_PT)
+
+
+def test_join_symbols_boxes_a_symbol_not_an_identifier_nor_a_literal():
+    table = nodes.table()
+    table += _entry("gyro angle random walk N_ω and a_max, σ_a; delta_theta", ("literal", "a_max"))
+    SX.join_symbols(table)
+    raw = [str(r.astext()) for r in table.findall(nodes.raw)]
+    assert raw == [r"\mbox{N\textunderscore{}ω}", r"\mbox{a\textunderscore{}max}",
+                   r"\mbox{σ\textunderscore{}a}"]
+    texts = [str(t) for t in table.findall(nodes.Text) if not isinstance(t.parent, nodes.raw)]
+    assert "".join(texts) == "gyro angle random walk  and , ; delta_thetaa_max"
+    SX.join_symbols(table)               # twice is once
+    assert len(list(table.findall(nodes.raw))) == 3

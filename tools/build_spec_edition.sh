@@ -38,3 +38,8 @@ if [ "$overfull" -gt 0 ]; then
 fi
 pages=$(pdfinfo specification.pdf 2>/dev/null | awk '/^Pages:/ {print $2}' || true)
 echo "build_spec_edition: $out/specification.pdf (${pages:-?} pages) in $(( $(date +%s) - start )) s"
+# beside the HTML book, as the book's own PDF is: the landing page and Part I link it
+if [ -d "$root/_build/html/_static" ]; then
+  cp specification.pdf "$root/_build/html/_static/specification.pdf"
+  echo "build_spec_edition: copied to $root/_build/html/_static/specification.pdf"
+fi

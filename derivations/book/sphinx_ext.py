@@ -163,6 +163,30 @@ def join_number_units(table: nodes.Element) -> None:
             text.parent.replace(text, nodes.Text(joined))
 
 
+#: a symbol with a subscript as a label writes it (a_max, N_ω, σ_a): vocabulary's pattern
+SYMBOL = re.compile(r"(?<![\w$])([A-Za-zΑ-Ωα-ωϖ])_([A-Za-zα-ω0-9]+)(?![\w$])")
+
+
+def join_symbols(table: nodes.Element) -> None:
+    """A symbol written with an underscore (``N_ω``) stays on one line in every
+    cell (not in literals): the tables let an identifier_with_underscores
+    break after an underscore (``\\_`` in the preamble), which split "N_ω"
+    into "N_" and "ω" at a line's end. Each symbol becomes a LaTeX box."""
+    for text in list(table.findall(nodes.Text)):
+        if text.parent is None or isinstance(text.parent, (nodes.literal, nodes.raw)):
+            continue
+        value = str(text)
+        pieces, at = [], 0
+        for m in SYMBOL.finditer(value):
+            pieces.append(nodes.Text(value[at:m.start()]))
+            pieces.append(nodes.raw("", "\\mbox{%s\\textunderscore{}%s}" % m.groups(), format="latex"))
+            at = m.end()
+        if not pieces:
+            continue
+        pieces.append(nodes.Text(value[at:]))
+        text.parent.replace(text, [n for n in pieces if not (isinstance(n, nodes.Text) and not str(n))])
+
+
 def fits_one_line(natural: list[float], width: float = TEXT_WIDTH_PT,
                   pad: float = COLUMN_PAD_PT) -> bool:
     """Does every cell fit on one line (``natural``: each column's longest
@@ -197,48 +221,53 @@ class TablesFit(SphinxPostTransform):
     def run(self, **kwargs) -> None:
         for table in list(self.document.findall(nodes.table)):
             join_number_units(table)
-            if "colwidths-given" in table["classes"]:
-                continue
-            groups = [g for g in table.children if isinstance(g, nodes.tgroup)]
-            if len(groups) != 1:
-                continue
-            group = groups[0]
-            specs = [c for c in group.children if isinstance(c, nodes.colspec)]
-            rows = [(row, isinstance(row.parent, nodes.thead)) for row in group.findall(nodes.row)]
-            if not specs or any(len(row.children) != len(specs) for row, _ in rows):
-                continue                # spanned cells: leave them to Sphinx
-            # a header may wrap: its words count towards a column's minimum,
-            # its length not towards the share of the width
-            minimum = [0.0] * len(specs)
-            natural = [0.0] * len(specs)
-            whole = [0.0] * len(specs)
-            cells = []
-            for row, head in rows:
-                cells.append([cell_widths(entry, head) for entry in row.children])
-                for i, (word, line) in enumerate(cells[-1]):
-                    minimum[i] = max(minimum[i], word)
-                    whole[i] = max(whole[i], line)
-                    if not head:
-                        natural[i] = max(natural[i], line)
-            long = len(rows) > 30 or "longtable" in table["classes"]
-            if not long and fits_one_line(whole):
-                continue
-            try:
-                widths, scale, command = fit_columns(minimum, natural)
-            except ValueError as err:
-                logger.warning("table does not fit the PDF's page: %s", err, location=table)
-                continue
-            if not long and table_height(cells, widths, scale) > TALL_PT:
-                table["classes"].append("longtable")    # may break across pages
-            for spec, w in zip(specs, widths):
-                spec["colwidth"] = max(1, round(10 * w))
-            table["classes"].append("colwidths-given")
-            if command:
-                parent = table.parent
-                at = parent.index(table)
-                parent.insert(at + 1, nodes.raw("", "\\endgroup\n", format="latex"))
-                parent.insert(at, nodes.raw(
-                    "", "\\begingroup\\renewcommand{\\booktablesize}{%s}\n" % command, format="latex"))
+            self._fit(table)
+            join_symbols(table)
+
+    def _fit(self, table: nodes.table) -> None:
+        """One table's column widths (see the class)."""
+        if "colwidths-given" in table["classes"]:
+            return
+        groups = [g for g in table.children if isinstance(g, nodes.tgroup)]
+        if len(groups) != 1:
+            return
+        group = groups[0]
+        specs = [c for c in group.children if isinstance(c, nodes.colspec)]
+        rows = [(row, isinstance(row.parent, nodes.thead)) for row in group.findall(nodes.row)]
+        if not specs or any(len(row.children) != len(specs) for row, _ in rows):
+            return                  # spanned cells: leave them to Sphinx
+        # a header may wrap: its words count towards a column's minimum,
+        # its length not towards the share of the width
+        minimum = [0.0] * len(specs)
+        natural = [0.0] * len(specs)
+        whole = [0.0] * len(specs)
+        cells = []
+        for row, head in rows:
+            cells.append([cell_widths(entry, head) for entry in row.children])
+            for i, (word, line) in enumerate(cells[-1]):
+                minimum[i] = max(minimum[i], word)
+                whole[i] = max(whole[i], line)
+                if not head:
+                    natural[i] = max(natural[i], line)
+        long = len(rows) > 30 or "longtable" in table["classes"]
+        if not long and fits_one_line(whole):
+            return
+        try:
+            widths, scale, command = fit_columns(minimum, natural)
+        except ValueError as err:
+            logger.warning("table does not fit the PDF's page: %s", err, location=table)
+            return
+        if not long and table_height(cells, widths, scale) > TALL_PT:
+            table["classes"].append("longtable")    # may break across pages
+        for spec, w in zip(specs, widths):
+            spec["colwidth"] = max(1, round(10 * w))
+        table["classes"].append("colwidths-given")
+        if command:
+            parent = table.parent
+            at = parent.index(table)
+            parent.insert(at + 1, nodes.raw("", "\\endgroup\n", format="latex"))
+            parent.insert(at, nodes.raw(
+                "", "\\begingroup\\renewcommand{\\booktablesize}{%s}\n" % command, format="latex"))
 
 
 class SolutionsAtTheEnd(SphinxPostTransform):
@@ -315,11 +344,22 @@ def _copy_engine(app, exception):
         copy_engine(Path(app.outdir) / "_static")
 
 
+def _join_table_symbols(app, doctree, docname) -> None:
+    """:func:`join_symbols` in every table of the PDF, sphinx-needs' included."""
+    if app.builder.format != "latex":
+        return
+    for table in list(doctree.findall(nodes.table)):
+        join_symbols(table)
+
+
 def setup(app):
     app.connect("build-finished", _copy_engine)
     app.add_post_transform(DropHiddenInput)
     app.add_post_transform(SolutionsAtTheEnd)
     app.add_post_transform(TablesFit)
+    # sphinx-needs writes its tables at doctree-resolved (priority 500), after the
+    # post-transforms: their symbols are joined after it
+    app.connect("doctree-resolved", _join_table_symbols, priority=900)
     # after sphinx-thebe's own handler (priority 500)
     app.connect("env-before-read-docs", drop_duplicate_inline_scripts, priority=900)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
