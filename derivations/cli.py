@@ -523,6 +523,9 @@ def _add_fly(sub):
                    "(each flown on one of the local cores)")
     f.add_argument("--product", help="a product of the products file, e.g. HG9900 (default: the "
                    "unit at its allocated limits)", **opt)
+    f.add_argument("--scheduler", metavar="ADDRESS", help="for a folder: fly its tracks on the Dask "
+                   "cluster whose scheduler is at ADDRESS (e.g. tcp://host:8786; default: the "
+                   "local cores)", **opt)
     _add_parameter_options(f)
     f.add_argument("--format", help="md | json (default md)", **opt)
 
@@ -534,6 +537,9 @@ def _fly(args) -> int:
     p, fmt = _parameters(args, formats=("md", "json"))
     if Path(args.track).is_dir():
         return _fly_folder(args, p, fmt)
+    if args.scheduler is not None:
+        raise _UsageError(f"--scheduler: {args.track} is one track; allowed only with a folder of "
+                          "tracks")
     try:
         tr = TRK.read(args.track)
         FL.prepare(tr, p)
@@ -573,7 +579,8 @@ def _fly_output(p, fmt, data: dict, markdown: str) -> int:
 
 
 def _fly_folder(args, p, fmt) -> int:
-    """fly FOLDER: every track of the folder, on every local core."""
+    """fly FOLDER: every track of the folder, on every local core or on a Dask cluster
+    (``--scheduler``)."""
     from .flights import fly as FL
     from .flights import tracks as TRK
     from .specification import products as PD
@@ -589,7 +596,9 @@ def _fly_folder(args, p, fmt) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            res = FL.fly_folder(args.track, p, args.product)
+            res = FL.fly_folder(args.track, p, args.product, scheduler=args.scheduler)
+        except FL.SchedulerError as exc:
+            raise _UsageError(str(exc)) from None
         except P.ParameterError:
             raise
         except Exception as exc:                   # noqa: BLE001 - reported in one line

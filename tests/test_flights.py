@@ -293,3 +293,25 @@ def test_a_folder_gives_each_tracks_result_on_any_number_of_cores(tmp_path):
     assert "too short" in one["flights"][2]["refused"]
     alone = FL.as_json(FL.fly(folder / "a.csv", P, step=60.0, unit=UNIT))
     assert one["flights"][0]["windows"] == alone["windows"]
+    # on a Dask cluster (issue 38): a LocalCluster of two worker processes, named by
+    # its scheduler's address as the command line names one, gives the same results
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        dask = FL.fly_folder(folder, P, step=60.0, unit=UNIT, scheduler=cluster.scheduler_address)
+    assert dask == one
+
+
+def test_a_scheduler_nobody_runs_is_one_line_and_exit_2(tmp_path, capsys, monkeypatch):
+    folder = tmp_path / "corpus"
+    folder.mkdir()
+    _, df = envelope_like(tmp_path)
+    write_csv(df, folder / "a.csv")
+    monkeypatch.setattr(FL, "CONNECT_TIMEOUT", 1)
+    code = cli.main(["fly", str(folder), "--scheduler", "tcp://127.0.0.1:9"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert "--scheduler" in err and "tcp://127.0.0.1:9" in err and "Traceback" not in err
+    code = cli.main(["fly", str(folder / "a.csv"), "--scheduler", "tcp://127.0.0.1:9"])
+    err = capsys.readouterr().err
+    assert code == 2 and "only with a folder" in err

@@ -163,10 +163,16 @@ def _fly_one(args):
 
 
 def fly_folder(folder, p: Parameters, product: str | None = None, step: float = WI.STEP,
-               workers: int | None = None, unit: ER.Unit | None = None) -> dict:
-    """Every track of ``folder`` flown (``workers`` processes, default every core; 1: in
-    this process), each as :func:`as_json` or refused with its one line, in path order,
-    with a progress line; the same results however many workers (tested)."""
+               workers: int | None = None, unit: ER.Unit | None = None,
+               scheduler=None) -> dict:
+    """Every track of ``folder`` flown, each as :func:`as_json` or refused with its
+    one line, in path order, with a progress line.
+
+    On this machine: ``workers`` processes (default every core; 1: in this
+    process). On a Dask cluster: ``scheduler``, a ``distributed.Client`` or the
+    address of a running scheduler (``tcp://host:8786``), one task per track.
+    The same results however the tracks are shared out (tested, a ``LocalCluster``
+    among them)."""
     import os
     from concurrent.futures import ProcessPoolExecutor
 
@@ -180,7 +186,9 @@ def fly_folder(folder, p: Parameters, product: str | None = None, step: float = 
     jobs = [(path, p, unit, step) for path in files]
     workers = workers or os.cpu_count() or 1
     results = []
-    if workers == 1:
+    if scheduler is not None:
+        results = _on_cluster(scheduler, jobs)
+    elif workers == 1:
         for i, job in enumerate(jobs):
             progress.show(f"flying {i + 1}/{len(jobs)}: {job[0].name}")
             results.append(_fly_one(job))
@@ -199,8 +207,42 @@ def fly_folder(folder, p: Parameters, product: str | None = None, step: float = 
             "worst": {"file": worst["file"], **worst["worst"]} if worst else None}
 
 
+#: how long a scheduler named by its address may take to answer [s]
+CONNECT_TIMEOUT = 10
+
+
+class SchedulerError(RuntimeError):
+    """A Dask scheduler that cannot be reached (one line, naming the address)."""
+
+
+def _on_cluster(scheduler, jobs: list) -> list:
+    """``_fly_one`` of every job on a Dask cluster, in the jobs' order."""
+    from distributed import Client, as_completed
+
+    from ..common import progress
+    own = not isinstance(scheduler, Client)
+    if own:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            raise SchedulerError(f"--scheduler: no Dask scheduler answers at {scheduler!r} "
+                                 f"within {CONNECT_TIMEOUT} s ({type(exc).__name__}); allowed: the "
+                                 "address of a running scheduler, e.g. tcp://host:8786") from None
+    else:
+        client = scheduler
+    try:
+        futures = client.map(_fly_one, jobs, pure=False)
+        for i, _ in enumerate(as_completed(futures, loop=client.loop)):
+            progress.show(f"flown {i + 1}/{len(jobs)} on the cluster")
+        return client.gather(futures)
+    finally:
+        if own:
+            client.close()
+
+
 def folder_markdown(res: dict) -> str:
-    lines = [f"# {len(res['flights'])} tracks, {res['windows']} losses of GNSS", ""]
+    n = len(res["flights"])
+    lines = [f"# {n} track{'s' if n != 1 else ''}, {res['windows']} losses of GNSS", ""]
     if res["worst"]:
         w = res["worst"]
         lines += [f"- windows inside the envelope: {_pct(res['inside_share'])}",
