@@ -188,3 +188,30 @@ def test_the_unit_by_monte_carlo_within_delta_r():
     jc = checks.joint_check(p, horizon="outage")
     assert mc.linear.max() / p.delta_r == pytest.approx(jc.ratio, rel=0.03)
     assert mc.quantile[mc.worst] > mc.deterministic[mc.worst]
+
+
+def test_a_population_at_the_probability_limits_within_delta_r():
+    """The probability statistic verified (issue 36): 400 units drawn from the
+    population at the probability allocation's 1σ (every source, the errors at
+    the loss included), flown in the strapdown simulation on the governing flight
+    and the next worst: the quantile's upper confidence limit within δr at every
+    check time; the linear model's radius peaks at (1 − margin − reserve)·δr and
+    holds the simulated quantile within the model margin; the sources the runs
+    draw are the ones asked for (with the noise rows alone the error at the end is
+    smaller than with every source)."""
+    import numpy as np
+    from derivations.verification import monte_carlo as MC
+    p = params.load()
+    flights = MC.population_flights(p, "equal")
+    assert len(flights) == 2 and flights[0] != flights[1]
+    for f in flights:
+        mc = MC.population(p, f)
+        assert mc.runs == 400 and mc.passed and mc.upper_ratio < 1.0
+        assert mc.linear_ratio == pytest.approx(1 - p.margin - p.reserve, abs=2e-3)
+        assert np.all(mc.quantile <= mc.linear * (1 + p.margin))
+        assert np.all(mc.lower <= mc.quantile) and np.all(mc.quantile <= mc.upper)
+    every = MC.population(p, flights[0])
+    noise = MC.population(p, flights[0], sources="noise")
+    assert noise.quantile[-1] < every.quantile[-1] and noise.linear[-1] < every.linear[-1]
+    with pytest.raises(ValueError, match="sources"):
+        MC.population(p, flights[0], sources="turn-on")

@@ -326,3 +326,185 @@ def plot_joint(mc: JointMonteCarlo):
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     return fig
+
+
+# --------------------------------------------------------------------------
+# the probability statistic: a population of units
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PopulationMonteCarlo:
+    """Units drawn from the population at the probability statistic's limits,
+    flown in the strapdown simulation on one flight: the reading's quantile of
+    |δp| against the covariance's radius of the same probability."""
+
+    runs: int
+    probability: float           # the reading's probability (0.95 for R95)
+    confidence: float            # of the order-statistic interval
+    flight: object               # envelope.Flight flown
+    check_times: np.ndarray      # [s] from the loss of GNSS
+    quantile: np.ndarray         # [m] the reading's quantile of |δp| at each check time
+    lower: np.ndarray            # [m] its confidence interval (order statistics)
+    upper: np.ndarray
+    linear: np.ndarray           # [m] the linear model's radius (2-D Gaussian, unequal axes)
+    delta_r: float
+
+    @property
+    def worst(self) -> int:
+        return int(np.argmax(self.quantile))
+
+    @property
+    def quantile_ratio(self) -> float:
+        return float(self.quantile[self.worst] / self.delta_r)
+
+    @property
+    def upper_ratio(self) -> float:
+        return float(self.upper.max() / self.delta_r)
+
+    @property
+    def linear_ratio(self) -> float:
+        return float(self.linear.max() / self.delta_r)
+
+    @property
+    def agreement(self) -> float:
+        """The largest quantile over the largest radius of the linear model."""
+        return float(self.quantile.max() / self.linear.max())
+
+    @property
+    def passed(self) -> bool:
+        """The quantile's upper confidence limit stays within δr at every check time."""
+        return bool(np.all(self.upper <= self.delta_r))
+
+
+def population_flights(p: Parameters, method: str | None = None) -> tuple:
+    """The probability allocation's governing flight and the next worst of the
+    enumerated flights (not its mirror image: a flight whose worst radius ties
+    the governing one's to 1e-9 is the same flight turned the other way)."""
+    from ..specification import budget
+    from ..specification import envelope as E
+    from ..specification import probability as PS
+    a = PS.allocate(p, method)
+    norm = PS._norm(p)
+    items = [budget.terms(f, norm, p.horizon) for f in E.flights(norm)]
+    cols = PS.columns(items, norm)
+    R = PS.radius(cols.cov(np.asarray(a.y)), a.reading)
+    peaks = np.maximum.reduceat(R, cols.starts)
+    order = np.argsort(-peaks, kind="stable")
+    top = float(peaks[order[0]])
+    nxt = next((items[int(i)].flight for i in order if abs(peaks[int(i)] / top - 1) > 1e-9), None)
+    return (a.governing, nxt) if nxt is not None else (a.governing,)
+
+
+#: which sources a population run draws: every one, the systematic rows and the
+#: errors at the loss only, or the four noise rows only
+POPULATION_SOURCES = ("all", "systematic", "noise")
+
+
+def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, seed: int = 36,
+               confidence: float = 0.95, check_every: float = 30.0,
+               method: str | None = None, sources: str = "all") -> PopulationMonteCarlo:
+    """Monte Carlo over a population of units at the probability statistic's limits
+    (cached on disk).
+
+    Every run draws a unit: each sensor row's error on every axis a random
+    constant N(0, σ²) (turn-on bias, scale factor, misalignment), the heading
+    and velocity errors at the loss N(0, σ²) per axis, white noise at the ARW
+    and VRW limits (pyins draws it) and Gauss–Markov biases at theirs
+    (:func:`_gauss_markov`), with σ the probability allocation's
+    (:func:`derivations.specification.probability.sigmas`). The unit is levelled
+    at the loss of GNSS, as in every run of the book, and flown in pyins'
+    strapdown integrator on ``flight`` (default the allocation's governing one).
+    The reading's quantile of the radial error at each check time, with its
+    order-statistic interval, is set against the radius of the same
+    probability of the linear model's 2-D Gaussian along the same flight.
+    ``sources`` (:data:`POPULATION_SOURCES`) keeps only some sources at their
+    limits (the others at zero, in the runs and in the linear model), to see
+    which part of the error the two differ in.
+    """
+    from dataclasses import replace
+    if sources not in POPULATION_SOURCES:
+        raise ValueError(f"sources: {sources!r} is not one of {', '.join(POPULATION_SOURCES)}")
+    p = replace(p, source="")
+    method = method or p.allocation_method
+    flight = population_flights(p, method)[0] if flight is None else flight
+    return _population_disk(p, flight, int(runs), float(dt), int(seed), float(confidence),
+                            float(check_every), method, sources)
+
+
+def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method, sources="all"):
+    from ..simulation import strapdown as sd
+    from ..simulation import trajectories as tr
+    from ..specification import budget
+    from ..specification import envelope as E
+    from ..specification import initial_errors as IE
+    from ..specification import probability as PS
+    from . import checks
+
+    a = PS.allocate(p, method)
+    kept = [sources == "all" or (k in budget.RANDOM_KEYS) == (sources == "noise") for k in PS.SOURCES]
+    sig = {k: (v if keep else 0.0) for (k, v), keep in zip(PS.sigmas(p, method).items(), kept)}
+    y = np.where(kept, np.asarray(a.y), 0.0)
+    g = tr.gravity(p.latitude, p.altitude)
+    segs = E.segments(flight, p, g)
+    d = sum(s.duration for s in segs)
+    segs = segs + [tr.straight(max(0.0, p.outage - d) + 2 * dt)]
+    traj = tr.concatenate(segs, flight.speed, p.altitude, p.latitude, dt)
+    comps = [(key, ax) for key in budget.ROW_KEYS for ax in sd.axes_for(budget.KIND[key][1])]
+    init = [(key, ax) for key in IE.ROW_KEYS for ax in range(len(IE.AXES[key]))]
+
+    def finite(v):
+        return v if math.isfinite(v) else 0.0
+    n = len(traj.time)
+    rng = np.random.default_rng(seed)
+    noise = (finite(sig["gyro.arw"]), finite(sig["accel.vrw"]))
+    sig_g, sig_a = finite(sig["gyro.bias_instability"]), finite(sig["accel.bias_instability"])
+    radial = np.empty((runs, n))
+    with warnings.catch_warnings():               # pyins' pandas deprecation notes
+        warnings.simplefilter("ignore")
+        for i in range(runs):
+            draw = rng.standard_normal(len(comps) + len(init))
+            inj = [(budget.KIND[k][0], budget.KIND[k][1], ax, x * finite(sig[k]))
+                   for (k, ax), x in zip(comps, draw)]
+            start = checks._initial_start([(k, ax, x * finite(sig[k]))
+                                           for (k, ax), x in zip(init, draw[len(comps):])])
+            extra = (_gauss_markov(rng, sig_g, p.random_tau_gyro, dt, n) * dt,
+                     _gauss_markov(rng, sig_a, p.random_tau_accel, dt, n) * dt)
+            r = sd.simulate_errors(traj, inj, noise=noise, extra=extra,
+                                   rng=int(rng.integers(2 ** 31 - 2)), **start).values
+            radial[i] = np.hypot(r[:, 0], r[:, 1])
+    checks_t = np.arange(check_every, p.outage + 1e-9, check_every)
+    idx = np.searchsorted(traj.time, checks_t - 1e-9)
+    prob = PS.PROBABILITY[a.reading] or 0.3934693402873666   # 1σ per axis: P(ρ ≤ σ), 2-D
+    q, lo, hi = _quantile_interval(radial[:, idx], prob, confidence)
+    # the linear model along the same flight: the radius of the 2-D Gaussian
+    norm = PS._norm(p)
+    tm = budget.terms(flight, norm, p.horizon)
+    R = PS.radius(PS.columns([tm], norm).cov(y), a.reading) * p.delta_r
+    lin = np.interp(traj.time[idx], tm.time, R)
+    return PopulationMonteCarlo(runs, float(prob), confidence, flight, traj.time[idx], q, lo, hi,
+                                lin, p.delta_r)
+
+
+_population_disk = disk_cache(_population_impl)
+
+
+def plot_population(results: list):
+    """The reading's quantile of |δp| over the population with its interval, and the
+    linear model's radius, on each flight of ``results`` (PopulationMonteCarlo)."""
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 3.6), sharey=True,
+                             squeeze=False)
+    for ax, mc, title in zip(axes[0], results, ("governing flight", "next worst flight")):
+        tm = mc.check_times / 60
+        ax.fill_between(tm, mc.lower / 1e3, mc.upper / 1e3, color="tab:blue", alpha=0.25,
+                        label=f"{100 * mc.confidence:.0f} % interval")
+        ax.plot(tm, mc.quantile / 1e3, color="tab:blue", lw=1.8,
+                label=f"{100 * mc.probability:.0f} % quantile, {mc.runs} units")
+        ax.plot(tm, mc.linear / 1e3, color="k", ls="--", lw=1.2, label="linear model's radius")
+        ax.axhline(mc.delta_r / 1e3, color="tab:red", ls=":", lw=1.2, label="δr")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("time since the loss of GNSS [min]")
+    axes[0][0].set_ylabel("horizontal error [km]")
+    axes[0][0].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return fig
