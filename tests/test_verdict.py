@@ -370,3 +370,34 @@ def test_a_datasheets_allan_minimum_enters_as_the_rows_gauss_markov_sigma():
     imu, _ = FF.convert({"gyro.bias_instability": (2e-6, "in-run bias instability (Allan minimum)",
                                                    "1 sigma")}, P)
     assert imu.gyro.gm_sigma == pytest.approx(factor * 2e-6)
+
+
+def test_each_product_in_the_probability_statistic_against_its_population():
+    """Issue 36: every product read in the probability statistic (each figure a 1σ,
+    the turn-on biases and the state at the loss the aided filter's residual 1σ, a
+    Gauss–Markov row σ = 1.076·B), and a population of 400 of its units flown in the
+    strapdown simulation on the verdict's governing flight: the linear model is never
+    below the simulation by more than the model margin, and within 10 % of it but
+    where a noise row leads a turning flight's covariance (there the linear model is
+    the larger). The HG1700 is far inside δr in that statistic where the bound
+    statistic fails it."""
+    from derivations.specification import filter_figures as FF
+    from derivations.specification import probability as PS
+    from derivations.verification import monte_carlo as MC
+    p = params.load()
+    verdicts = V.every_product(p)
+    for name, v in verdicts.items():
+        r = PS.for_verdict(v, p)
+        sig = dict(r.sigmas)
+        for k, j in v.judged.items():
+            if k in V.GM_ROWS and j.used and j.kind in FF.IN_RUN:
+                assert sig[k] == pytest.approx(1.076 * j.value, rel=1e-3)
+            if k in V.BIAS_ROWS and j.kind in FF.TURN_ON and v.achieved:
+                assert sig[k] == v.achieved.sigma[k]
+        m = MC.population(p, r.governing, sigma=r.sigmas)
+        assert m.linear_ratio == pytest.approx(r.ratio, rel=1e-6)
+        assert m.agreement <= 1 + p.margin, name
+        if abs(m.agreement - 1) > 0.10:
+            assert r.shares[0][0] in V.RAND_KEYS and not r.governing.family == "straight", name
+    hg = PS.for_verdict(verdicts["HG1700"], p)
+    assert verdicts["HG1700"].meets is False and hg.ratio < 0.75 and hg.meets is None

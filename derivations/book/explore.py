@@ -236,9 +236,9 @@ def joint_parameters(p: Parameters) -> dict:
 def check_data(p: Parameters, path=None) -> dict:
     """What the page's check of an IMU (``verdict.js``) needs beside the joint model:
     each row's label and display unit with its SI factor (``verdict.show``), the
-    small-error model's limits, the turn-on kinds the filter estimates, the
-    Gauss–Markov σ per Allan minimum, and every product of the products file as
-    the verdict reads it (each figure classified, ``verdict.classify``) and as
+    small-error model's limits, the turn-on kinds the filter estimates, and every
+    product of the products file as the verdict reads it (each figure classified,
+    ``verdict.classify``, an Allan minimum with its Gauss–Markov σ) and as
     the filter models it (``filter_figures.convert``)."""
     import dataclasses
 

@@ -409,3 +409,104 @@ def json_section(p: Parameters) -> dict:
             "sigma_display": {k: display(k, s[k]) for k in SOURCES},
             "sigma_fraction": {k: a.fraction(k) for k in SOURCES}}
     return out
+
+
+# --------------------------------------------------------------------------
+# a product in the probability statistic
+# --------------------------------------------------------------------------
+
+#: how a datasheet figure of each statistic enters as a 1σ over the population
+AS_SIGMA = {"1 sigma": "its 1σ", "typical": "a typical figure, taken as its 1σ",
+            "maximum": "a maximum, taken as its 1σ (its distribution is not stated: on the safe side)",
+            "limit": "a limit, taken as its 1σ (its distribution is not stated: on the safe side)",
+            "not stated": "a figure of unstated statistic, taken as its 1σ",
+            "": "the typed figure, as its 1σ"}
+
+
+@dataclass(frozen=True)
+class ProductReading:
+    """One unit's figures in the probability statistic: every source a 1σ, the worst
+    radius of the reading's probability over the searched flights of the envelope."""
+
+    name: str
+    sigmas: tuple              # (key, σ SI) of every source, SOURCES order (0: none)
+    how: tuple                 # (key, how the σ was taken) of every source given
+    missing: tuple             # rows the verdict needs and the datasheet does not give (at 0)
+    beyond: tuple              # rows beyond the linear model (taken at its edge)
+    ratio: float               # worst radius / δr
+    governing: object          # the flight of the worst radius
+    time: float                # [s] of the worst radius
+    limit: float               # 1 − margin − reserve
+    reading: str
+    shares: tuple = ()         # (key, share of the covariance's trace there), largest first
+
+    @property
+    def meets(self) -> bool | None:
+        """Within the limit with every figure given; fails above it; else cannot say."""
+        if self.ratio > self.limit:
+            return False
+        return None if (self.missing or self.beyond) else True
+
+
+@lru_cache(maxsize=4)
+def _all_columns(norm: Parameters, h: str) -> Columns:
+    return columns([BU.terms(f, norm, h) for f in E.flights(norm)], norm)
+
+
+def product_sigmas(v, p: Parameters) -> tuple[dict, dict, tuple]:
+    """The 1σ of every source of a bound verdict's figures (``verdict.Verdict``):
+    ``({key: σ SI}, {key: how}, beyond)``. A turn-on bias and the errors at the loss
+    are the aided filter's residual 1σ; a Gauss–Markov row its σ = 1.076·B; any other
+    figure its value, read by its statistic (:data:`AS_SIGMA`)."""
+    from . import filter_figures as FF
+    from . import verdict as V
+    ach = v.achieved
+    sig, how, beyond = {}, {}, []
+    for k in SOURCES:
+        if k in V.INITIAL_KEYS:
+            sig[k] = ach.sigma[k] if ach else 0.0
+            how[k] = "the aided filter's 1σ at the loss" if ach else "no aided phase: zero"
+            continue
+        j = v.judged[k]
+        if not j.used or j.value is None:
+            sig[k] = 0.0
+            continue
+        if k in V.BIAS_ROWS and j.kind in FF.TURN_ON and ach:
+            s, what = ach.sigma[k], f"a turn-on bias ({j.kind}): the aided filter's residual 1σ"
+        elif j.model_value is not None:
+            s, what = j.model_value, j.why.split("; ")[-1]
+        else:
+            s, what = j.value, AS_SIGMA.get(j.statistic, AS_SIGMA["not stated"])
+        edge = V.model_edge(k, p)
+        if s > edge:
+            s, what = edge, what + "; beyond the linear model, taken at its edge"
+            beyond.append(k)
+        sig[k], how[k] = float(s), what
+    return sig, how, tuple(beyond)
+
+
+def radius_of(sig: dict, p: Parameters, horizon: str | None = None):
+    """The worst radius of the reading's probability over the searched flights for the
+    1σ ``sig`` ({source: SI}): ``(ratio to δr, flight, time [s], shares)``, the shares
+    each source's part of the covariance's trace there, largest first."""
+    h = horizon or p.horizon
+    norm = _norm(p)
+    peak = _peak_unit(norm, h)
+    y = np.array([(sig.get(k, 0.0) * peak[i] / p.delta_r) ** 2 if math.isfinite(sig.get(k, 0.0))
+                  else 0.0 for i, k in enumerate(SOURCES)])
+    cols = _all_columns(norm, h)
+    R = radius(cols.cov(y), p.random_reading)
+    j = int(np.argmax(R))
+    k = int(np.searchsorted(cols.starts, j, side="right") - 1)
+    trace = y * (cols.M[:, j, 0] + cols.M[:, j, 2])
+    shares = sorted(((key, float(v / trace.sum())) for key, v in zip(SOURCES, trace) if v > 0),
+                    key=lambda kv: -kv[1]) if trace.sum() > 0 else []
+    return float(R[j]), cols.flights[k].flight, float(cols.times[j]), tuple(shares)
+
+
+def for_verdict(v, p: Parameters) -> ProductReading:
+    """A bound verdict's product (``verdict.Verdict``) in the probability statistic."""
+    sig, how, beyond = product_sigmas(v, p)
+    ratio, flight, t, shares = radius_of(sig, p)
+    return ProductReading(v.name, tuple(sig.items()), tuple(how.items()), tuple(v.missing), beyond,
+                          ratio, flight, t, 1.0 - p.margin - p.reserve, p.random_reading, shares)

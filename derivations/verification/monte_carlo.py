@@ -402,7 +402,8 @@ POPULATION_SOURCES = ("all", "systematic", "noise")
 
 def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, seed: int = 36,
                confidence: float = 0.95, check_every: float = 30.0,
-               method: str | None = None, sources: str = "all") -> PopulationMonteCarlo:
+               method: str | None = None, sources: str = "all",
+               sigma: tuple | None = None) -> PopulationMonteCarlo:
     """Monte Carlo over a population of units at the probability statistic's limits
     (cached on disk).
 
@@ -419,7 +420,9 @@ def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, see
     probability of the linear model's 2-D Gaussian along the same flight.
     ``sources`` (:data:`POPULATION_SOURCES`) keeps only some sources at their
     limits (the others at zero, in the runs and in the linear model), to see
-    which part of the error the two differ in.
+    which part of the error the two differ in. ``sigma`` ((source, 1σ SI) pairs,
+    :func:`derivations.specification.probability.product_sigmas`) draws a product's
+    population instead of the allocation's.
     """
     from dataclasses import replace
     if sources not in POPULATION_SOURCES:
@@ -427,11 +430,13 @@ def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, see
     p = replace(p, source="")
     method = method or p.allocation_method
     flight = population_flights(p, method)[0] if flight is None else flight
+    sigma = None if sigma is None else tuple((k, float(v)) for k, v in sigma)
     return _population_disk(p, flight, int(runs), float(dt), int(seed), float(confidence),
-                            float(check_every), method, sources)
+                            float(check_every), method, sources, sigma)
 
 
-def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method, sources="all"):
+def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method, sources="all",
+                     sigma=None):
     from ..simulation import strapdown as sd
     from ..simulation import trajectories as tr
     from ..specification import budget
@@ -442,8 +447,11 @@ def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method,
 
     a = PS.allocate(p, method)
     kept = [sources == "all" or (k in budget.RANDOM_KEYS) == (sources == "noise") for k in PS.SOURCES]
-    sig = {k: (v if keep else 0.0) for (k, v), keep in zip(PS.sigmas(p, method).items(), kept)}
-    y = np.where(kept, np.asarray(a.y), 0.0)
+    given = PS.sigmas(p, method) if sigma is None else {k: dict(sigma).get(k, 0.0) for k in PS.SOURCES}
+    sig = {k: (given[k] if keep and math.isfinite(given[k]) else 0.0)
+           for k, keep in zip(PS.SOURCES, kept)}
+    # each source's normalised variance (the allocation's y for its own σ)
+    y = np.array([(sig[k] * pk / p.delta_r) ** 2 for k, pk in zip(PS.SOURCES, a.peak_unit)])
     g = tr.gravity(p.latitude, p.altitude)
     segs = E.segments(flight, p, g)
     d = sum(s.duration for s in segs)
