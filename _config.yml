@@ -12,6 +12,8 @@ exclude_patterns:
   - benchmarks
   - tools
   - .ci
+  # a plain `pytest` run writes .pytest_cache/README.md (make test does not)
+  - .pytest_cache
   - README.md
   - "**.ipynb_checkpoints"
 

@@ -5,6 +5,7 @@ Reads the built editions (`make student`, `make instructor`; `make test` builds
 them) and skips with the reason otherwise. The same search run on the reader's
 book must find the solutions: that shows the search can fail.
 """
+import functools
 import json
 import re
 import subprocess
@@ -152,9 +153,15 @@ def test_the_student_notebooks_hold_no_answer():
             assert 'answer = ""' in text
 
 
+@functools.lru_cache(maxsize=4)
+def _pdf_layout(path: Path) -> str:
+    """pdftotext's layout text of a PDF (read once per test session)."""
+    return subprocess.run(["pdftotext", "-layout", str(path), "-"], capture_output=True, text=True,
+                          check=True).stdout
+
+
 def _pdf_text(path: Path) -> str:
-    out = subprocess.run(["pdftotext", "-layout", str(path), "-"], capture_output=True, text=True, check=True)
-    return " ".join(out.stdout.split())
+    return " ".join(_pdf_layout(path).split())
 
 
 @pytest.mark.skipif(not STUDENT_PDF.is_file(), reason="run `make student` first")
@@ -274,9 +281,7 @@ def _student_texts() -> dict:
     if STUDENT_PDF.is_file():
         # without its page numbers (footers, the contents): an integer up to the page
         # count is a page's number there, not a value; the HTML pages hold the same text
-        raw = subprocess.run(["pdftotext", "-layout", str(STUDENT_PDF), "-"], capture_output=True,
-                             text=True, check=True).stdout
-        pages = raw.count("\f") + 1
+        pages = _pdf_layout(STUDENT_PDF).count("\f") + 1
         texts["book.pdf"] = re.sub(r"(?<![\w.])\d{1,4}(?![\w.])",
                                    lambda m: "" if int(m.group()) <= pages else m.group(), _pdf_text(STUDENT_PDF))
     return texts
