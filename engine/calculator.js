@@ -1458,7 +1458,7 @@
       "this page)." : "Each figure against the conservative allocation of this envelope (the optimiser's was " +
       "not yet computed in this page when the check started); the verdict does not depend on the limits " +
       "unless figures are missing.";
-    const cols = ["figures", "peak |δr|", "peak / δr", "governing flight", "at", "δr first reached", "dominant", "meets"];
+    const cols = ["figures", "peak |δp|", "peak / δr", "governing flight", "at", "δr first reached", "dominant", "meets"];
     const sc = table(out, "calc-check-scenarios", cols);
     for (const row of r.scenarios) sc[2].appendChild(tableRow(row.figures, cols.map((c) => [row[c], null, c])));
     sc[1].textContent = "The joint worst case over the envelope: each scenario's peak, its flight and time.";
@@ -1468,7 +1468,7 @@
     sec.dataset.ratio = String(r.ratio);
   };
 
-  /* |δr|(t) on the governing flight of each scenario: the total (worst joint signs
+  /* |δp|(t) on the governing flight of each scenario: the total (worst joint signs
      + k·σ), the deterministic part, k·σ; δr and (1 − m)·δr dashed */
   Calculator.prototype.drawCheck = function (out, r) {
     const g = this.good, dr = g.values.delta_r, m = g.values.margin;

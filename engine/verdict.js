@@ -234,7 +234,7 @@ function VerdictModule(root) {
   function scenarioRows(D, v) {
     return v.scenarios.map((s) => {
       const j = s.joint, d = dominant(s);
-      return {"figures": s.name, "peak |δr|": peakText(D, s), "peak / δr": ratioText(s),
+      return {"figures": s.name, "peak |δp|": peakText(D, s), "peak / δr": ratioText(s),
         "governing flight": j.flight ? j.flight.describe : "none",
         "at": `${ES.pyFixed(j.time / 60, 1)} min`,
         "δr first reached": j.first_reach === null ? "never" : `after ${ES.pyFixed(j.first_reach / 60, 1)} min`,

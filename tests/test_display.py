@@ -62,11 +62,11 @@ def test_tables_and_verdicts_print_no_python_repr():
 
 def test_markdown_table_escapes_pipes_so_it_stays_a_table():
     from markdown_it import MarkdownIt
-    frame = pd.DataFrame({"peak |δr|": ["8.38 m", "a | b"], "at": ["10.0 min", "49.0 min"]},
+    frame = pd.DataFrame({"peak |δp|": ["8.38 m", "a | b"], "at": ["10.0 min", "49.0 min"]},
                          index=pd.Index(["straight", "turn"], name="flight"))
     html = MarkdownIt("commonmark").enable("table").render(D.Table(frame)._repr_markdown_())
     assert html.count("<tr>") == 3                       # header + two rows: a table
-    assert "<th" in html and ">peak |δr|</th>" in html
+    assert "<th" in html and ">peak |δp|</th>" in html
     assert ">a | b</td>" in html
 
 

@@ -126,12 +126,7 @@ def _second_meanings(text):
 
 #: pages whose second meaning is known and not yet renamed, with where it comes from:
 #: the test fails when one is fixed (take it off the list) as when a new one appears
-PENDING = {
-    # the verdict's "peak |δr|" column and "|δr| [km]" axis (derivations/specification/
-    # verdict.py and engine/verdict.js, calculator.js): rename them to δp together with
-    # my_imu's outputs re-executed (issue 39)
-    "my_imu": {"|δr|"},
-}
+PENDING: dict = {}
 
 
 @pytest.mark.parametrize("nb", sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb")))

@@ -202,3 +202,21 @@ def test_no_requirement_title_is_cut_in_the_html():
     cut = {p.name: CUT_TITLE.findall(re.sub(r"<[^>]+>", "", p.read_text(encoding="utf-8")))
            for p in HTML.rglob("*.html")}
     assert not {k: v for k, v in cut.items() if v}
+
+
+@pytest.mark.skipif(not (HTML / "notebooks").is_dir(), reason="no _build/html: run `make book`")
+def test_every_image_of_a_page_is_a_numbered_figure_with_a_caption():
+    """Issue 39: my_imu showed six plots without a caption or a number."""
+    from bs4 import BeautifulSoup
+    bare = {}
+    for page in sorted(HTML.rglob("*.html")):
+        soup = BeautifulSoup(page.read_text(encoding="utf-8"), "html.parser")
+        article = soup.find("article")
+        if article is None:
+            continue
+        for img in article.find_all("img"):
+            fig = img.find_parent("figure")
+            caption = fig.find("figcaption") if fig else None
+            if caption is None or caption.find(class_="caption-number") is None:
+                bare.setdefault(str(page.relative_to(HTML)), []).append(img.get("src", "")[-24:])
+    assert not bare, bare

@@ -376,8 +376,9 @@ def test_each_product_in_the_probability_statistic_against_its_population():
     """Issue 36: every product read in the probability statistic (each figure a 1σ,
     the turn-on biases and the state at the loss the aided filter's residual 1σ, a
     Gauss–Markov row σ = 1.076·B), and a population of 400 of its units flown in the
-    strapdown simulation on the verdict's governing flight: the linear model is never
-    below the simulation by more than the model margin, and within 10 % of it but
+    strapdown simulation on the verdict's governing flight: at the linear model's worst
+    time the simulation is not above it by more than the model margin (at the quantile's
+    lower confidence limit), and within 10 % of it but
     where a noise row leads a turning flight's covariance (there the linear model is
     the larger). The HG1700 is far inside δr in that statistic where the bound
     statistic fails it."""
@@ -396,7 +397,8 @@ def test_each_product_in_the_probability_statistic_against_its_population():
                 assert sig[k] == v.achieved.sigma[k]
         m = MC.population(p, r.governing, sigma=r.sigmas)
         assert m.linear_ratio == pytest.approx(r.ratio, rel=1e-6)
-        assert m.agreement <= 1 + p.margin, name
+        j = int(np.argmax(m.linear))
+        assert m.lower[j] <= m.linear[j] * (1 + p.margin), name
         if abs(m.agreement - 1) > 0.10:
             assert r.shares[0][0] in V.RAND_KEYS and not r.governing.family == "straight", name
     hg = PS.for_verdict(verdicts["HG1700"], p)

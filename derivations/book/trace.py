@@ -108,7 +108,9 @@ def myst_matrix() -> str:
         # sphinx-needs draws its Graphviz needflow for HTML only (5.1 warns and
         # drops it elsewhere): the PDF says so and keeps the tables
         "````{only} html",
-        "```{needflow}",
+        "```{needflow} The traceability chain: the unit requirement, the requirements that "
+        "refine it, the verifications of each and the test cases of the run that built this "
+        "book (the tables above hold the same links).",
         ":types: req;test;testcase",
         ":link_types: refines, verifies, links",
         ":show_link_names:",

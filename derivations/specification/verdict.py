@@ -596,7 +596,7 @@ def scenario_rows(v: Verdict) -> list:
         j = s.joint
         rows.append({
             "figures": s.name,
-            "peak |δr|": peak_text(s),
+            "peak |δp|": peak_text(s),
             "peak / δr": ratio_text(s),
             "governing flight": j.flight.describe() if j.flight is not None else "none",
             "at": f"{j.time / 60:.1f} min",
@@ -680,8 +680,9 @@ def as_json(v: Verdict) -> dict:
 
 
 def plot(v: Verdict):
-    """|δr|(t) on the governing flight of each scenario: the total, the deterministic
-    part, k·σ and each contributor, with δr and (1 − m)·δr dotted."""
+    """The horizontal position error |δp|(t) on the governing flight of each scenario:
+    the total, the deterministic part, k·σ and each contributor, with the
+    requirement δr and (1 − m)·δr dotted."""
     import matplotlib.pyplot as plt
     p = v.p
     n = len(v.scenarios)
@@ -706,7 +707,7 @@ def plot(v: Verdict):
             title += " (beyond the linear model: figures at its edge)"
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("time after the loss of GNSS [min]")
-        ax.set_ylabel("|δr| [km]")
+        ax.set_ylabel("horizontal error |δp| [km]")
     handles, labels = [], []
     for ax in axes.flat:
         for hd, lb in zip(*ax.get_legend_handles_labels()):
