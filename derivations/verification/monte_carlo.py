@@ -96,7 +96,6 @@ def _monte_carlo(key: str, p: Parameters, runs: int = 400, value: float | None =
     (every ``check_every`` s) and both axes are covered simultaneously at
     ``confidence`` by Bonferroni (each interval at 1 − (1 − confidence)/m).
     """
-    import pandas as pd
     from pyins import transform
     from pyins.inertial_sensor import Parameters as SensorParameters
     from pyins.inertial_sensor import apply_imu_parameters
@@ -175,21 +174,10 @@ def plot_monte_carlo(results):
 # the unit at its limits: random and deterministic errors together
 # --------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class JointMonteCarlo:
-    """The reading's quantile of the horizontal error over Monte Carlo runs."""
-
-    runs: int
-    probability: float           # the reading's probability (0.95 for R95)
-    confidence: float            # of the order-statistic interval
-    flight: object               # envelope.Flight flown (the joint governing flight)
-    check_times: np.ndarray      # [s]
-    quantile: np.ndarray         # [m] the reading's quantile of |δr| at each check time
-    lower: np.ndarray            # [m] its confidence interval (order statistics)
-    upper: np.ndarray
-    linear: np.ndarray           # [m] the linear rule |d(t)| + k·σ(t) at the check times
-    delta_r: float
-    deterministic: np.ndarray = None   # [m] |d(t)|: one run without noise, at the check times
+class _Quantiles:
+    """What a result with the reading's quantile of |δp| over runs, its confidence
+    interval (``quantile``, ``lower``, ``upper`` at ``check_times``) and ``delta_r``
+    is read as."""
 
     @property
     def worst(self) -> int:
@@ -211,6 +199,23 @@ class JointMonteCarlo:
     def passed(self) -> bool:
         """The quantile's upper confidence limit stays within δr at every check time."""
         return bool(np.all(self.upper <= self.delta_r))
+
+
+@dataclass(frozen=True)
+class JointMonteCarlo(_Quantiles):
+    """The reading's quantile of the horizontal error over Monte Carlo runs."""
+
+    runs: int
+    probability: float           # the reading's probability (0.95 for R95)
+    confidence: float            # of the order-statistic interval
+    flight: object               # envelope.Flight flown (the joint governing flight)
+    check_times: np.ndarray      # [s]
+    quantile: np.ndarray         # [m] the reading's quantile of |δp| at each check time
+    lower: np.ndarray            # [m] its confidence interval (order statistics)
+    upper: np.ndarray
+    linear: np.ndarray           # [m] the linear rule |d(t)| + k·σ(t) at the check times
+    delta_r: float
+    deterministic: np.ndarray = None   # [m] |d(t)|: one run without noise, at the check times
 
 
 def _quantile_interval(samples: np.ndarray, q: float, confidence: float):
@@ -236,6 +241,37 @@ def _gauss_markov(rng, sigma: float, tau: float, dt: float, n: int) -> np.ndarra
     return lfilter([1.0], [1.0, -phi], xi, axis=0)
 
 
+def _outage_trajectory(flight, p: Parameters, dt: float):
+    """The strapdown trajectory of ``flight`` from the loss of GNSS to the end of the
+    outage (and two steps more): its manoeuvres, then straight flight."""
+    from ..simulation import trajectories as tr
+    from ..specification import envelope as E
+    g = tr.gravity(p.latitude, p.altitude)
+    segs = E.segments(flight, p, g)
+    d = sum(s.duration for s in segs)
+    segs = segs + [tr.straight(max(0.0, p.outage - d) + 2 * dt)]
+    return tr.concatenate(segs, flight.speed, p.altitude, p.latitude, dt)
+
+
+def _radial_runs(traj, runs: int, rng, draw, noise, gauss_markov, taus, dt: float) -> np.ndarray:
+    """|δp|(t) of ``runs`` strapdown runs on ``traj`` (runs, n): ``draw(rng)`` gives
+    each run's ``(components, start keywords)``; white noise ``noise`` (gyro,
+    accel: pyins draws it) and Gauss–Markov biases of σ ``gauss_markov`` and
+    correlation times ``taus`` (gyro, accel) on every axis."""
+    from ..simulation import strapdown as sd
+    n = len(traj.time)
+    radial = np.empty((runs, n))
+    with warnings.catch_warnings():               # pyins' pandas deprecation notes
+        warnings.simplefilter("ignore")
+        for i in range(runs):
+            inj, start = draw(rng)
+            extra = tuple(_gauss_markov(rng, s, tau, dt, n) * dt for s, tau in zip(gauss_markov, taus))
+            r = sd.simulate_errors(traj, inj, noise=noise, extra=extra,
+                                   rng=int(rng.integers(2 ** 31 - 2)), **start).values
+            radial[i] = np.hypot(r[:, 0], r[:, 1])
+    return radial
+
+
 def joint(p: Parameters, runs: int = 400, dt: float = 0.5, seed: int = 20,
           confidence: float = 0.95, check_every: float = 30.0) -> JointMonteCarlo:
     """Monte Carlo runs of the unit at its allocated limits (cached on disk).
@@ -259,9 +295,7 @@ def joint(p: Parameters, runs: int = 400, dt: float = 0.5, seed: int = 20,
 
 def _joint_disk_impl(p, runs, dt, seed, confidence, check_every):
     from ..simulation import strapdown as sd
-    from ..simulation import trajectories as tr
     from ..specification import budget
-    from ..specification import envelope as E
     from ..specification import initial_errors as IE
     from ..specification import random_rows as RR
     from . import checks
@@ -270,11 +304,7 @@ def _joint_disk_impl(p, runs, dt, seed, confidence, check_every):
     lim = budget.bounds(p, horizon="outage")
     jc = checks.joint_check(p, horizon="outage")
     f = a.governing
-    g = tr.gravity(p.latitude, p.altitude)
-    segs = E.segments(f, p, g)
-    d = sum(s.duration for s in segs)
-    segs = segs + [tr.straight(max(0.0, p.outage - d) + 2 * dt)]
-    traj = tr.concatenate(segs, f.speed, p.altitude, p.latitude, dt)
+    traj = _outage_trajectory(f, p, dt)
     comps = [(key, ax) for key in budget.ROW_KEYS for ax in sd.axes_for(budget.KIND[key][1])]
     inj = [(budget.KIND[k][0], budget.KIND[k][1], ax, s * (lim[k] if math.isfinite(lim[k]) else 0.0))
            for (k, ax), s in zip(comps, jc.signs)]
@@ -283,19 +313,11 @@ def _joint_disk_impl(p, runs, dt, seed, confidence, check_every):
     init = [(key, a) for key in IE.ROW_KEYS for a in range(len(IE.AXES[key]))]
     start = checks._initial_start([(k, a, s * (lim[k] if math.isfinite(lim[k]) else 0.0))
                                    for (k, a), s in zip(init, jc.signs[len(comps):])])
-    n = len(traj.time)
     rng = np.random.default_rng(seed)
-    noise = (lim["gyro.arw"], lim["accel.vrw"])
-    sig_g, sig_a = lim["gyro.bias_instability"], lim["accel.bias_instability"]
-    radial = np.empty((runs, n))
-    with warnings.catch_warnings():               # pyins' pandas deprecation notes
-        warnings.simplefilter("ignore")
-        for i in range(runs):
-            extra = (_gauss_markov(rng, sig_g, p.random_tau_gyro, dt, n) * dt,
-                     _gauss_markov(rng, sig_a, p.random_tau_accel, dt, n) * dt)
-            r = sd.simulate_errors(traj, inj, noise=noise, extra=extra,
-                                   rng=int(rng.integers(2 ** 31 - 2)), **start).values
-            radial[i] = np.hypot(r[:, 0], r[:, 1])
+    radial = _radial_runs(traj, runs, rng, lambda _: (inj, start),
+                          (lim["gyro.arw"], lim["accel.vrw"]),
+                          (lim["gyro.bias_instability"], lim["accel.bias_instability"]),
+                          (p.random_tau_gyro, p.random_tau_accel), dt)
     checks_t = np.arange(check_every, p.outage + 1e-9, check_every)
     idx = np.searchsorted(traj.time, checks_t - 1e-9)
     prob = RR.probability(p.random_reading) or 0.3934693402873666   # 1σ per axis: P(ρ ≤ σ), 2-D
@@ -310,18 +332,24 @@ def _joint_disk_impl(p, runs, dt, seed, confidence, check_every):
 _joint_disk = disk_cache(_joint_disk_impl)
 
 
-def plot_joint(mc: JointMonteCarlo):
-    """The reading's quantile of |δr| over the runs, its interval, and the linear rule."""
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6.8, 3.6))
+def _draw_quantiles(ax, mc, interval: str, quantile: str, linear: str) -> None:
+    """A quantile over runs against time on ``ax``: its interval, the quantile, the
+    linear model's counterpart (dashed) and δr (dotted), with these labels."""
     tm = mc.check_times / 60
-    ax.fill_between(tm, mc.lower / 1e3, mc.upper / 1e3, color="tab:blue", alpha=0.25,
-                    label=f"{100 * mc.confidence:.0f} % interval of the quantile")
-    ax.plot(tm, mc.quantile / 1e3, color="tab:blue", lw=1.8,
-            label=f"{100 * mc.probability:.0f} % quantile of |δp| ({mc.runs} runs)")
-    ax.plot(tm, mc.linear / 1e3, color="k", ls="--", lw=1.2, label="rule: |deterministic| + k·σ")
+    ax.fill_between(tm, mc.lower / 1e3, mc.upper / 1e3, color="tab:blue", alpha=0.25, label=interval)
+    ax.plot(tm, mc.quantile / 1e3, color="tab:blue", lw=1.8, label=quantile)
+    ax.plot(tm, mc.linear / 1e3, color="k", ls="--", lw=1.2, label=linear)
     ax.axhline(mc.delta_r / 1e3, color="tab:red", ls=":", lw=1.2, label="δr")
     ax.set_xlabel("time since the loss of GNSS [min]")
+
+
+def plot_joint(mc: JointMonteCarlo):
+    """The reading's quantile of |δp| over the runs, its interval, and the linear rule."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.8, 3.6))
+    _draw_quantiles(ax, mc, f"{100 * mc.confidence:.0f} % interval of the quantile",
+                    f"{100 * mc.probability:.0f} % quantile of |δp| ({mc.runs} runs)",
+                    "rule: |deterministic| + k·σ")
     ax.set_ylabel("horizontal error [km]")
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
@@ -333,7 +361,7 @@ def plot_joint(mc: JointMonteCarlo):
 # --------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class PopulationMonteCarlo:
+class PopulationMonteCarlo(_Quantiles):
     """Units drawn from the population at the probability statistic's limits,
     flown in the strapdown simulation on one flight: the reading's quantile of
     |δp| against the covariance's radius of the same probability."""
@@ -350,18 +378,6 @@ class PopulationMonteCarlo:
     delta_r: float
 
     @property
-    def worst(self) -> int:
-        return int(np.argmax(self.quantile))
-
-    @property
-    def quantile_ratio(self) -> float:
-        return float(self.quantile[self.worst] / self.delta_r)
-
-    @property
-    def upper_ratio(self) -> float:
-        return float(self.upper.max() / self.delta_r)
-
-    @property
     def linear_ratio(self) -> float:
         return float(self.linear.max() / self.delta_r)
 
@@ -369,11 +385,6 @@ class PopulationMonteCarlo:
     def agreement(self) -> float:
         """The largest quantile over the largest radius of the linear model."""
         return float(self.quantile.max() / self.linear.max())
-
-    @property
-    def passed(self) -> bool:
-        """The quantile's upper confidence limit stays within δr at every check time."""
-        return bool(np.all(self.upper <= self.delta_r))
 
 
 def population_flights(p: Parameters, method: str | None = None) -> tuple:
@@ -438,9 +449,7 @@ def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, see
 def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method, sources="all",
                      sigma=None):
     from ..simulation import strapdown as sd
-    from ..simulation import trajectories as tr
     from ..specification import budget
-    from ..specification import envelope as E
     from ..specification import initial_errors as IE
     from ..specification import probability as PS
     from . import checks
@@ -452,34 +461,20 @@ def _population_impl(p, flight, runs, dt, seed, confidence, check_every, method,
            for k, keep in zip(PS.SOURCES, kept)}
     # each source's normalised variance (the allocation's y for its own σ)
     y = np.array([(sig[k] * pk / p.delta_r) ** 2 for k, pk in zip(PS.SOURCES, a.peak_unit)])
-    g = tr.gravity(p.latitude, p.altitude)
-    segs = E.segments(flight, p, g)
-    d = sum(s.duration for s in segs)
-    segs = segs + [tr.straight(max(0.0, p.outage - d) + 2 * dt)]
-    traj = tr.concatenate(segs, flight.speed, p.altitude, p.latitude, dt)
+    traj = _outage_trajectory(flight, p, dt)
     comps = [(key, ax) for key in budget.ROW_KEYS for ax in sd.axes_for(budget.KIND[key][1])]
     init = [(key, ax) for key in IE.ROW_KEYS for ax in range(len(IE.AXES[key]))]
 
-    def finite(v):
-        return v if math.isfinite(v) else 0.0
-    n = len(traj.time)
+    def unit(rng):
+        """One unit drawn from the population: its components and its state at the loss."""
+        x = rng.standard_normal(len(comps) + len(init))
+        inj = [(budget.KIND[k][0], budget.KIND[k][1], ax, v * sig[k]) for (k, ax), v in zip(comps, x)]
+        start = checks._initial_start([(k, ax, v * sig[k]) for (k, ax), v in zip(init, x[len(comps):])])
+        return inj, start
     rng = np.random.default_rng(seed)
-    noise = (finite(sig["gyro.arw"]), finite(sig["accel.vrw"]))
-    sig_g, sig_a = finite(sig["gyro.bias_instability"]), finite(sig["accel.bias_instability"])
-    radial = np.empty((runs, n))
-    with warnings.catch_warnings():               # pyins' pandas deprecation notes
-        warnings.simplefilter("ignore")
-        for i in range(runs):
-            draw = rng.standard_normal(len(comps) + len(init))
-            inj = [(budget.KIND[k][0], budget.KIND[k][1], ax, x * finite(sig[k]))
-                   for (k, ax), x in zip(comps, draw)]
-            start = checks._initial_start([(k, ax, x * finite(sig[k]))
-                                           for (k, ax), x in zip(init, draw[len(comps):])])
-            extra = (_gauss_markov(rng, sig_g, p.random_tau_gyro, dt, n) * dt,
-                     _gauss_markov(rng, sig_a, p.random_tau_accel, dt, n) * dt)
-            r = sd.simulate_errors(traj, inj, noise=noise, extra=extra,
-                                   rng=int(rng.integers(2 ** 31 - 2)), **start).values
-            radial[i] = np.hypot(r[:, 0], r[:, 1])
+    radial = _radial_runs(traj, runs, rng, unit, (sig["gyro.arw"], sig["accel.vrw"]),
+                          (sig["gyro.bias_instability"], sig["accel.bias_instability"]),
+                          (p.random_tau_gyro, p.random_tau_accel), dt)
     checks_t = np.arange(check_every, p.outage + 1e-9, check_every)
     idx = np.searchsorted(traj.time, checks_t - 1e-9)
     prob = PS.PROBABILITY[a.reading] or 0.3934693402873666   # 1σ per axis: P(ρ ≤ σ), 2-D
@@ -503,15 +498,10 @@ def plot_population(results: list):
     fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 3.6), sharey=True,
                              squeeze=False)
     for ax, mc, title in zip(axes[0], results, ("governing flight", "next worst flight")):
-        tm = mc.check_times / 60
-        ax.fill_between(tm, mc.lower / 1e3, mc.upper / 1e3, color="tab:blue", alpha=0.25,
-                        label=f"{100 * mc.confidence:.0f} % interval")
-        ax.plot(tm, mc.quantile / 1e3, color="tab:blue", lw=1.8,
-                label=f"{100 * mc.probability:.0f} % quantile, {mc.runs} units")
-        ax.plot(tm, mc.linear / 1e3, color="k", ls="--", lw=1.2, label="linear model's radius")
-        ax.axhline(mc.delta_r / 1e3, color="tab:red", ls=":", lw=1.2, label="δr")
+        _draw_quantiles(ax, mc, f"{100 * mc.confidence:.0f} % interval",
+                        f"{100 * mc.probability:.0f} % quantile, {mc.runs} units",
+                        "linear model's radius")
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel("time since the loss of GNSS [min]")
     axes[0][0].set_ylabel("horizontal error [km]")
     axes[0][0].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
