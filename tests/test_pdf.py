@@ -220,3 +220,25 @@ def test_every_image_of_a_page_is_a_numbered_figure_with_a_caption():
             if caption is None or caption.find(class_="caption-number") is None:
                 bare.setdefault(str(page.relative_to(HTML)), []).append(img.get("src", "")[-24:])
     assert not bare, bare
+
+
+#: a table of limits: a header names the shall-value or the allocated limit
+LIMIT_HEADER = re.compile(r"\bshall not exceed\b|\ballocated limit\b")
+
+
+@pytest.mark.skipif(not (HTML / "notebooks").is_dir(), reason="no _build/html: run `make book`")
+def test_every_table_of_limits_states_the_statistic():
+    """Issue 37: "the statistic in every table of limits". A table whose header
+    names the shall-value or the allocated limit has a statistic column."""
+    from bs4 import BeautifulSoup
+    missing, seen = [], 0
+    for page in sorted(HTML.rglob("*.html")):
+        soup = BeautifulSoup(page.read_text(encoding="utf-8"), "html.parser")
+        article = soup.find("article")
+        for table in (article.find_all("table") if article else []):
+            heads = " | ".join(th.get_text(" ", strip=True).lower() for th in table.find_all("th"))
+            if LIMIT_HEADER.search(heads):
+                seen += 1
+                if "statistic" not in heads:
+                    missing.append(f"{page.relative_to(HTML)}: {heads[:80]}")
+    assert seen >= 10 and not missing, missing

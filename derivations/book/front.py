@@ -3,7 +3,7 @@
 :func:`signed_table` is one compact Markdown table of every requirement of
 the command line's JSON (the unit's, then each row's allocated limit with its
 unit and statistic), :func:`verdict_line` one line of the products' unit
-verdicts; both from the same objects as the requirements page
+verdicts, :func:`statistics` the statistic every other table of limits shows; all from the same objects as the requirements page
 (:mod:`derivations.book.requirements`), so the landing page and the
 specification cannot differ.
 """
@@ -23,6 +23,13 @@ def short_statistic(text: str) -> str:
         if text.startswith(start):
             return short
     return text
+
+
+def statistics(p, data: dict | None = None) -> dict:
+    """{row key: its short statistic} of every requirement, as the requirement objects
+    state it (the column every table of limits carries, issue 37)."""
+    data = RQ.cli_json(p) if data is None else data
+    return {r.key: short_statistic(r.statistic) for r in RQ.rows(p, data)}
 
 
 def signed_table(p, data: dict) -> str:
