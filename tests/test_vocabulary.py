@@ -93,3 +93,12 @@ def test_a_symbol_with_an_underscore_is_shown_as_math():
     # a code name and math already written are left alone
     assert VOC.math_symbols("the field delta_r") == "the field delta_r"
     assert VOC.math_symbols("$N_\\omega$") == "$N_\\omega$"
+
+
+def test_a_test_method_reads_as_a_procedure_not_as_the_jsons_fields():
+    method = {"method": "static log for the Allan variance", "procedure": "a static log of at least 9.5 h",
+              "duration_s": 34200.0, "tau_s": 3600.0, "acceptance": "the fit's upper limit within the limit"}
+    text = VOC.optional({"test_method": method})["test_method"]
+    assert text == ("static log for the Allan variance: a static log of at least 9.5 h; "
+                    "acceptance: the fit's upper limit within the limit")
+    assert "_s" not in text and "34200" not in text

@@ -93,7 +93,12 @@ def optional(row: dict | None) -> dict:
         v = (row or {}).get(f)
         if v in (None, "", [], {}):
             continue
-        if isinstance(v, dict):
+        if isinstance(v, dict) and "method" in v:
+            # a test method as a supplier reads it: the test, its procedure (which
+            # states the count and the durations) and the acceptance; the JSON's
+            # machine fields (count, averaging_time_s, ...) are not a reader's
+            v = f"{v['method']}: {v.get('procedure', '')}; acceptance: {v.get('acceptance', '')}"
+        elif isinstance(v, dict):
             v = "; ".join(f"{k}: {_shown(x)}" for k, x in v.items())
         elif isinstance(v, (list, tuple)):
             v = "; ".join(map(str, v))
