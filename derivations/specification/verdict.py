@@ -102,6 +102,7 @@ class Judged:
     why: str                     # plain words: why not comparable, or the statistic caveat
     model_value: float | None = None  # the value the verdict uses when it is not the
                                       # figure (a turn-on bias: its residual at the loss)
+    model_note: str = ""             # how model_value follows from the figure (plain words)
 
     @property
     def used_value(self) -> float | None:
@@ -136,7 +137,7 @@ def classify(key: str, value: float | None, kind: str = "", statistic: str = "")
         note = (f"an Allan-minimum bias instability B: the row limits a Gauss–Markov σ, "
                 f"σ = {factor:.3f}·B = {show(key, factor * value)}")
         return Judged(key, value, kind, statistic, True, f"{why}; {note}" if why else note,
-                      model_value=factor * value)
+                      model_value=factor * value, model_note=note)
     return Judged(key, value, kind, statistic, True, why)
 
 
@@ -203,6 +204,7 @@ def _estimated(judged: Judged, ach: Achieved | None) -> Judged:
         return judged
     v = ach.values[judged.key]
     return replace(judged, used=True, model_value=v,
+                   model_note=f"its residual at the loss, k·σ = {show(judged.key, v)}",
                    why=(f"a turn-on bias ({judged.kind}): the aided filter estimates it before the "
                         f"loss; the verdict uses its residual at the loss, k·σ = {show(judged.key, v)}"))
 
@@ -255,8 +257,7 @@ def _norm(p: Parameters) -> Parameters:
 
 @lru_cache(maxsize=8)
 def _batch(p: Parameters, h: str, dt: float):
-    fl = E.flights(p)
-    return BU.Batch([BU.terms(f, p, h, dt) for f in fl])
+    return BU.Batch(list(BU.envelope_terms(p, h, dt)))
 
 
 def _random_radius(p: Parameters, rand: dict, times: np.ndarray) -> np.ndarray:
