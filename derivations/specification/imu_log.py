@@ -251,12 +251,19 @@ def _design(taus):
 
 
 def _edf(terms, m, n):
-    import allantools
     dom = np.argmax(terms, axis=1)
     alpha = np.array([_ALPHA["N"], _ALPHA["B"], _ALPHA["K"]])[dom]
-    return np.array([allantools.edf_greenhall(alpha=int(a), d=2, m=int(mm), N=int(n),
-                                              overlapping=True, modified=False)
-                     for a, mm in zip(alpha, m)])
+    return np.array([_greenhall(int(a), int(mm), int(n)) for a, mm in zip(alpha, m)])
+
+
+@lru_cache(maxsize=None)
+def _greenhall(alpha: int, m: int, n: int) -> float:
+    """allantools' Greenhall EDF of the overlapping Allan variance (d = 2) of noise
+    exponent ``alpha`` at averaging factor ``m`` over ``n`` samples. It depends on
+    those three integers only, and a fit asks it for the same few thousands of
+    times (pure Python: 6.5 s of a ``predict --log``, kept here)."""
+    import allantools
+    return allantools.edf_greenhall(alpha=alpha, d=2, m=m, N=n, overlapping=True, modified=False)
 
 
 def _fit(taus, avar, m, n, iterations: int = 4):

@@ -265,7 +265,7 @@ def _worst(cols: Columns, y, reading):
 def _allocate(p: Parameters, method: str, h: str) -> ProbabilityAllocation:
     L = 1.0 - p.margin - p.reserve
     reading = p.random_reading
-    items = [BU.terms(f, p, h) for f in E.flights(p)]
+    items = BU.envelope_terms(p, h)
     cols = columns(items, p)
     n = len(SOURCES)
     # each source alone: R scales as σ, so its single-error variance is (L / its worst R)²
@@ -450,7 +450,7 @@ class ProductReading:
 
 @lru_cache(maxsize=4)
 def _all_columns(norm: Parameters, h: str) -> Columns:
-    return columns([BU.terms(f, norm, h) for f in E.flights(norm)], norm)
+    return columns(BU.envelope_terms(norm, h), norm)
 
 
 def product_sigmas(v, p: Parameters) -> tuple[dict, dict, tuple]:
@@ -474,7 +474,7 @@ def product_sigmas(v, p: Parameters) -> tuple[dict, dict, tuple]:
         if k in V.BIAS_ROWS and j.kind in FF.TURN_ON and ach:
             s, what = ach.sigma[k], f"a turn-on bias ({j.kind}): the aided filter's residual 1σ"
         elif j.model_value is not None:
-            s, what = j.model_value, j.why.split("; ")[-1]
+            s, what = j.model_value, j.model_note
         else:
             s, what = j.value, AS_SIGMA.get(j.statistic, AS_SIGMA["not stated"])
         edge = V.model_edge(k, p)
