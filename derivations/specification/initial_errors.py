@@ -48,6 +48,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numba
 import numpy as np
 import sympy as sp
 
@@ -172,13 +173,29 @@ def _earth_response(flight, p, dt, t, V, hd, roll, events):
     x[0, 5, 0] = 1.0                        # ψ_U
     x[0, 2, 1] = 1.0                        # δv_N
     x[0, 3, 2] = 1.0                        # δv_E
-    for k, j in enumerate(inv.reshape(-1)):
-        x[k + 1] = Phi[j] @ x[k]
+    _step(Phi, inv.reshape(-1), x)
     dr = x[:, :2, :]                        # (n, 2 pos, 3 cases)
     heading = dr[:, :, 0][None]                                # (1, n, 2)
     velocity = np.stack([dr[:, :, 1], dr[:, :, 2]])            # (2, n, 2)
     return Response(flight, t, {"initial.heading": heading, "initial.velocity": velocity},
                     events, earth=True)
+
+
+@numba.njit(cache=True, nogil=True)
+def _step(phi, J, x):
+    """x[k + 1] = phi[J[k]] @ x[k] for every step k, in place: ``phi`` (m, 7, 7)
+    the step matrices, ``J`` (steps,) their indices, ``x`` (steps + 1, 7, 3) with
+    x[0] the initial states; each product summed in index order (compiled: a
+    Python loop of one 7×7 product a step was 7 s of a changed file's ``table``;
+    benchmarks/bench_stages.py times the two)."""
+    for k in range(J.shape[0]):
+        P = phi[J[k]]
+        for r in range(7):
+            for c in range(3):
+                acc = 0.0
+                for m in range(7):
+                    acc += P[r, m] * x[k, m, c]
+                x[k + 1, r, c] = acc
 
 
 def step_matrices(V, hd, roll, p: Parameters, dt: float, expm=None):
