@@ -63,6 +63,33 @@ def test_the_sorted_support_of_many_scalings_is_support_of_the_scaled_vectors(se
     assert sup.value(-x)[0] == pytest.approx(sup.value(x)[0], rel=1e-15)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_the_compiled_arc_sums_are_the_array_form(seed):
+    """budget._arc_sums (one compiled pass a column) gives _best_arc's value,
+    direction and arc of the arcs' sums formed as arrays, ties included: axes
+    in pairs, each the other turned by a right angle (the velocity row's two
+    axes), whose arcs tie but for rounding and must give the first arc."""
+    rng = np.random.default_rng(20 + seed)
+    half = rng.normal(size=(4, 500, 2))
+    C = np.concatenate([half, np.stack([-half[..., 1], half[..., 0]], axis=-1)])
+    C[1, 7] = 0.0
+    n, T, _ = C.shape
+    x = rng.uniform(0.1, 2.0, n)
+    order, s0 = BU._first_arc(C)
+    steps = -2.0 * np.take_along_axis(s0, order, axis=0)[..., None] * \
+        np.take_along_axis(C, order[..., None], axis=0)
+    V = np.einsum("at,atc->tc", s0, C * x[:, None, None])[None] + np.concatenate(
+        [np.zeros((1, T, 2)), np.cumsum(steps * x[order][..., None], axis=0)[:-1]], axis=0)
+    value, u, k = BU._best_arc(V)
+    got_value, got_u, got_k = BU._arc_sums(C, s0, order, steps, x, BU.ARC_TIE)
+    assert got_value == pytest.approx(value, rel=1e-15)
+    assert np.array_equal(got_k, k)
+    assert got_u == pytest.approx(u, abs=1e-15)
+    zero = BU._arc_sums(np.zeros((3, 2, 2)), np.ones((3, 2)), np.zeros((3, 2), dtype=np.int64),
+                        np.zeros((3, 2, 2)), np.ones(3), BU.ARC_TIE)
+    assert np.array_equal(zero[0], [0.0, 0.0]) and np.array_equal(zero[1], [[1.0, 0.0]] * 2)
+
+
 def test_the_batch_load_is_the_support_of_each_flight(small_terms):
     """The batch's load (the sorted support of every column, once) is the support
     of each flight's own scaled terms, on the book's flights, with every row

@@ -82,6 +82,7 @@ import math
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 from ..common.cache import disk_cache
@@ -155,7 +156,9 @@ ARC_TIE = 1e-9
 def _best_arc(V: np.ndarray):
     """The longest of the arcs' sums ``V`` (n, T, 2) at every time: ``(value (T,),
     its direction u (T, 2), the arc's index k (T,))``; u = (1, 0) where it is zero.
-    The direction and k are the first arc's within :data:`ARC_TIE` of the longest."""
+    The direction and k are the first arc's within :data:`ARC_TIE` of the longest.
+    The array form of the rule: the package runs the compiled :func:`_arc_sums`,
+    which tests/test_budget.py holds equal to it."""
     norm = np.hypot(V[..., 0], V[..., 1])
     value = norm.max(axis=0)
     k = np.argmax(norm >= (1 - ARC_TIE) * value[None, :], axis=0)
@@ -186,15 +189,73 @@ def support(C: np.ndarray):
     Cs = np.take_along_axis(C, order[..., None], axis=0)                  # axes in crossing order
     ss = np.take_along_axis(s0, order, axis=0)
     steps = -2.0 * ss[..., None] * Cs                                     # crossing flips that axis
-    V = np.einsum("at,atc->tc", s0, C)[None] + np.concatenate(
-        [np.zeros((1, T, 2)), np.cumsum(steps, axis=0)[:-1]], axis=0)     # (n, T, 2)
-    value, u, k = _best_arc(V)
+    # the arcs' sums V₀ = Σ s0ₐ Cₐ, Vₖ = V₀ + Σ_{j<k} stepsⱼ and the longest (_best_arc),
+    # in one compiled pass (_arc_sums, unit scales)
+    value, u, k = _arc_sums(C, s0, order, steps, np.ones(n), ARC_TIE)
     # the signs of the winning arc: s0 with the first k axes (in crossing order) flipped
     flipped = np.arange(n)[:, None] < k[None, :]                          # (n, T), crossing order
     sorted_signs = np.where(flipped, -ss, ss)
     signs = np.empty_like(sorted_signs)
     np.put_along_axis(signs, order, sorted_signs, axis=0)
     return value, u, signs
+
+
+@numba.njit(cache=True, nogil=True)
+def _arc_sums(C, s0, order, steps, x, tie):
+    """:meth:`SortedSupport.value`'s loop: ``C`` (n, T, 2), ``s0`` (n, T) the
+    first arc's signs, ``order`` (n, T) the crossing order, ``steps`` (n, T, 2)
+    the flips in crossing order per unit scale, ``x`` (n,) the scales, ``tie``
+    :data:`ARC_TIE`. Returns (value (T,), u (T, 2), k (T,)), as :func:`_best_arc` of the
+    arcs' sums V₀ = Σₐ s0ₐ xₐ Cₐ, Vₖ = V₀ + Σ_{j<k} x_{order j} stepsⱼ."""
+    n, T, _ = C.shape
+    value = np.empty(T)
+    u = np.empty((T, 2))
+    arc = np.empty(T, dtype=np.int64)
+    vx = np.empty(n)
+    vy = np.empty(n)
+    norm = np.empty(n)
+    for t in range(T):
+        bx = 0.0
+        by = 0.0
+        for a in range(n):
+            bx += s0[a, t] * (C[a, t, 0] * x[a])
+            by += s0[a, t] * (C[a, t, 1] * x[a])
+        cx = 0.0
+        cy = 0.0
+        top = 0.0
+        for k in range(n):
+            if k > 0:
+                j = order[k - 1, t]
+                cx += steps[k - 1, t, 0] * x[j]
+                cy += steps[k - 1, t, 1] * x[j]
+            vx[k] = bx + cx
+            vy[k] = by + cy
+            norm[k] = vx[k] * vx[k] + vy[k] * vy[k]
+            if norm[k] > top:
+                top = norm[k]
+        # the lengths (hypot, as _best_arc) of the arcs near the longest only: an arc
+        # whose square is under (1 − 4·tie) of the largest is shorter than (1 − tie)
+        # of the longest by far more than rounding
+        best = 0.0
+        for k in range(n):
+            if norm[k] >= (1 - 4 * tie) * top:
+                norm[k] = math.hypot(vx[k], vy[k])
+                if norm[k] > best:
+                    best = norm[k]
+            else:
+                norm[k] = -1.0
+        k = 0
+        while norm[k] < (1 - tie) * best:
+            k += 1
+        value[t] = best
+        arc[t] = k
+        if norm[k] > 0:
+            u[t, 0] = vx[k] / norm[k]
+            u[t, 1] = vy[k] / norm[k]
+        else:
+            u[t, 0] = 1.0
+            u[t, 1] = 0.0
+    return value, u, arc
 
 
 class SortedSupport:
@@ -226,13 +287,15 @@ class SortedSupport:
             np.take_along_axis(C, order[..., None], axis=0)                   # (n, T, 2)
 
     def value(self, x: np.ndarray):
-        """``support(C · x)``'s value (T,) and direction u (T, 2), for x (n,) ≥ 0 per axis."""
-        n, T, _ = self.C.shape
-        V = np.einsum("at,atc->tc", self.s0, self.C * x[:, None, None])[None] + np.concatenate(
-            [np.zeros((1, T, 2)), np.cumsum(self.steps * x[self.order][..., None], axis=0)[:-1]],
-            axis=0)                                                             # (n, T, 2)
-        value, u, _ = _best_arc(V)
-        return value, u
+        """``support(C · x)``'s value (T,) and direction u (T, 2), for x (n,) ≥ 0 per axis.
+
+        One pass of :func:`_arc_sums` over the columns (compiled): the arcs' sums
+        as :func:`support` forms them (the first arc's sum, then that sum plus the
+        cumulative flips), the longest and the first within :data:`ARC_TIE` of it,
+        without the (n, T, 2) temporaries of the array form, which took 0.35 s a
+        call on the envelope's 2·10⁵ columns (benchmarks/bench_stages.py)."""
+        return _arc_sums(self.C, self.s0, self.order, self.steps, np.ascontiguousarray(x, dtype=float),
+                         ARC_TIE)[:2]
 
 
 # --------------------------------------------------------------------------
@@ -379,23 +442,71 @@ def _rho_grid(p: Parameters, dt: float, n: int) -> np.ndarray:
 
 def terms(f, p: Parameters, h: str, dt: float = E.DT) -> Terms:
     """The constraint terms of flight ``f`` in reading ``h`` (see the module docstring)."""
+    return terms_of([f], p, h, dt)[0]
+
+
+#: flights whose responses :func:`terms_of` computes in one array (about 30 MB of
+#: forcing and spectra for 64 flights of the default outage)
+TERMS_CHUNK = 64
+
+
+def terms_of(flights, p: Parameters, h: str, dt: float = E.DT) -> list:
+    """:func:`terms` of every flight of ``flights``, their responses computed
+    together: each flight sampled up to the end of the reading's window only (δr
+    there depends on the motion before it: the rest of the flight is not needed),
+    the flights of a chunk stacked (a shorter one continued by its own last sample,
+    straight flight) and their forcing convolved in one FFT
+    (:func:`envelope.sampled_rows`). Equal to :func:`envelope.response` cut to the
+    window, to rounding (another transform length)."""
     P = _peaks_per_unit(p, h)
-    r = E.response(f, p, dt)
-    mask = r.masks(p)[h][1]
-    responses = dict(r.rows)
-    responses.update(IE.rows(f, p, dt))
-    blocks, rows = [], []
-    for i, key in enumerate(KEYS):
-        e = responses[key]
-        if key == "gyro.drift" and h == "worst":
-            e = _held(e, r.time, p.outage)
-        blocks.append(e / P[i] if P[i] > 0 else np.zeros_like(e))
-        rows += [i] * e.shape[0]
-    n = int(np.count_nonzero(mask))
-    if not np.all(mask[:n]):
-        raise RuntimeError("the reading's window must be the start of the flight")
-    rho = _rho_grid(replace(p, source=""), float(dt), _grid_length(n))[:n]
-    return Terms(f, r.time[:n], np.concatenate(blocks)[:, :n], np.array(rows), rho / (1 - p.margin))
+    drift = KEYS.index("gyro.drift")
+    prepared = []
+    for f in flights:
+        t, V, hd, roll, events = E._sample(f, p, dt)
+        mask = E.Response(f, t, {}, events).masks(p)[h][1]
+        n = int(np.count_nonzero(mask))
+        if not np.all(mask[:n]):
+            raise RuntimeError("the reading's window must be the start of the flight")
+        prepared.append((f, t[:n], V[:n], hd[:n], roll[:n]))
+    out = []
+    for lo in range(0, len(prepared), TERMS_CHUNK):
+        part = prepared[lo:lo + TERMS_CHUNK]
+        width = max(len(t) for _, t, *_ in part)
+        V, hd, roll = (np.stack([np.pad(item[k], (0, width - len(item[k])), mode="edge") for item in part])
+                       for k in (2, 3, 4))
+        rows = E.sampled_rows(V, hd, roll, p, dt, E.ROW_ERRORS)           # {key: (m, flights, width, 2)}
+        for i, (f, t, *_) in enumerate(part):
+            n = len(t)
+            responses = {key: rows[key][:, i, :n] for key in E.ROW_KEYS}
+            responses.update({key: e[:, :n] for key, e in IE.rows(f, p, dt).items()})
+            blocks, index = [], []
+            for j, key in enumerate(KEYS):
+                e = responses[key]
+                if j == drift and h == "worst":
+                    e = _held(e, t, p.outage)
+                blocks.append(e / P[j] if P[j] > 0 else np.zeros_like(e))
+                index += [j] * e.shape[0]
+            rho = _rho_grid(replace(p, source=""), float(dt), _grid_length(n))[:n]
+            out.append(Terms(f, t, np.concatenate(blocks), np.array(index), rho / (1 - p.margin)))
+    return out
+
+
+def envelope_terms(p: Parameters, h: str, dt: float = E.DT) -> tuple:
+    """:func:`terms_of` every flight of :func:`envelope.flights`, kept in the process:
+    the allocations of both statistics, their Monte Carlos and the verdicts each ask
+    them. The responses depend on the envelope's fields only (computed once for
+    any δr, margin or random rows); the random term is ``p``'s. Shared: read them,
+    do not write them."""
+    unit = replace(E.without_unread(p), delta_r=1.0, margin=0.0, source="")
+    q = replace(p, source="")
+    return tuple(replace(tm, r=_rho_grid(q, float(dt), _grid_length(len(tm.time)))[:len(tm.time)]
+                         / (1 - p.margin))
+                 for tm in _envelope_terms(unit, h, float(dt)))
+
+
+@lru_cache(maxsize=2)
+def _envelope_terms(unit: Parameters, h: str, dt: float) -> tuple:
+    return tuple(terms_of(E.flights(unit), unit, h, dt))
 
 
 def _grid_length(n: int) -> int:
@@ -528,7 +639,7 @@ def _solve(cuts_w, cuts_r, method, costs, x_lo, z_lo, active):
 
 def _allocate(p: Parameters, method: str, h: str, dt: float) -> JointAllocation:
     fl = E.flights(p)
-    T = [terms(f, p, h, dt) for f in fl]
+    T = list(envelope_terms(p, h, dt))
     batch = Batch(T)
     x_lo, z_lo = conservative(p, method)
     costs = weights(p, method)

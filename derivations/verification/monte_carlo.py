@@ -391,13 +391,11 @@ def population_flights(p: Parameters, method: str | None = None) -> tuple:
     """The probability allocation's governing flight and the next worst of the
     enumerated flights (not its mirror image: a flight whose worst radius ties
     the governing one's to 1e-9 is the same flight turned the other way)."""
-    from ..specification import budget
-    from ..specification import envelope as E
     from ..specification import probability as PS
     a = PS.allocate(p, method)
     norm = PS._norm(p)
-    items = [budget.terms(f, norm, p.horizon) for f in E.flights(norm)]
-    cols = PS.columns(items, norm)
+    cols = PS._all_columns(norm, p.horizon)
+    items = cols.flights
     R = PS.radius(cols.cov(np.asarray(a.y)), a.reading)
     peaks = np.maximum.reduceat(R, cols.starts)
     order = np.argsort(-peaks, kind="stable")
