@@ -90,8 +90,18 @@ def _module_file(name: str, package: Path = PACKAGE) -> Path | None:
 def _imported(path: Path, name: str, package: Path = PACKAGE) -> set:
     """The package's modules that ``path`` (module ``name``) imports anywhere in it."""
     here = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    return {m for m in _imports(path.read_bytes(), str(path), here)
+            if _module_file(m, package) is not None}
+
+
+@functools.lru_cache(maxsize=512)
+def _imports(source: bytes, filename: str, here: str) -> frozenset:
+    """Every module name an import of ``source`` names (``here``: its package, for
+    the relative ones). Keyed on the source itself: each file of a process's
+    dependency hashes is parsed once (every cached function of a module asks
+    its module's dependencies; they share most files)."""
     out = set()
-    for node in ast.walk(ast.parse(path.read_bytes(), filename=str(path))):
+    for node in ast.walk(ast.parse(source, filename=filename)):
         if isinstance(node, ast.Import):
             out.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -103,7 +113,7 @@ def _imported(path: Path, name: str, package: Path = PACKAGE) -> set:
                 mod = node.module or ""
             out.add(mod)
             out.update(f"{mod}.{a.name}" for a in node.names)    # a submodule, or a name in mod
-    return {m for m in out if _module_file(m, package) is not None}
+    return frozenset(out)
 
 
 def dependencies(names, package: Path = PACKAGE) -> list:
