@@ -621,7 +621,8 @@ def run(argv=None) -> int:
             old = editions.load(args.diff)
         except editions.EditionError as exc:
             raise _UsageError(f"--diff: {exc}") from None
-    with warnings.catch_warnings():
+    from .verification import report
+    with warnings.catch_warnings(), report.beside(p):
         warnings.simplefilter("ignore")
         entries = _entries(p)
         _check_model(p)

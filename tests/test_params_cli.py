@@ -3,6 +3,7 @@ import json
 import math
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -47,6 +48,23 @@ def test_bad_file_names_the_field(write_params, mutate, field):
 def _cli(*args, env=None):
     return subprocess.run([sys.executable, "-m", "derivations", *args], capture_output=True,
                           text=True, cwd=ROOT, env=env, timeout=300)
+
+
+@pytest.mark.slow          # a cold strapdown verification of another δr
+def test_the_checks_computed_beside_are_the_checks_computed_alone():
+    """``table`` forks the single-error strapdown checks to the other core
+    (verification.report.beside): what it prints for them is what the check
+    computes alone, in this process, without the cache."""
+    from derivations.specification import envelope as E
+    from derivations.verification import checks
+    nmi = 2.0 + (time.time_ns() // 1000 % 100000) / 1e7        # a δr not asked before
+    r = _cli("table", "--format", "json", "--delta-r", f"{nmi:.7f} nmi")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    p = params.load(ROOT / "parameters.yml").with_overrides(delta_r=nmi * 1852.0)
+    for key in ("gyro.drift", "accel.bias"):
+        alone = checks._governing_disk.uncached(key, E.without_unread(p), p.horizon, checks.DEFAULT_DT)
+        assert data["bounds"][key]["simulated_peak_ratio"] == pytest.approx(alone.ratio, rel=1e-12)
 
 
 @pytest.mark.parametrize("args, needle", [

@@ -11,6 +11,7 @@ the requirement objects of the book are generated from as well.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 
 from ..specification import budget
@@ -22,6 +23,59 @@ from . import checks
 
 class VerificationFailed(RuntimeError):
     """The strapdown simulation exceeds δr for a published limit (one line)."""
+
+
+@contextlib.contextmanager
+def beside(p: Parameters):
+    """The single-error checks computed on the other core while the block runs.
+
+    A forked child computes the errors at the loss' single bounds, then
+    :func:`checks.json_extra` and :func:`checks.initial_json_extra` (every row
+    alone on its governing flight in the strapdown simulation: about 5 s of a
+    changed file's ``table``) into the derivation cache, while this process
+    searches the envelope and allocates; this process's own calls then read
+    them from the cache, or wait on the cache's lock for a result the child is
+    still computing (:func:`derivations.common.cache.disk_cache`), so the numbers
+    are the same with or without it. Only from a process with one thread (a
+    command line: not a notebook's kernel or a test worker, whose other threads a
+    fork would not carry), on Linux (a fork after macOS's frameworks are loaded
+    is not safe), with the cache on and two cores; otherwise
+    the block runs alone. The child is waited for at the end of the block, and
+    ended first if the block raised."""
+    import os
+    import signal
+    import sys
+    import threading
+
+    from ..common import cache
+    pid = None
+    if (sys.platform.startswith("linux") and cache.cache_dir() is not None
+            and threading.active_count() == 1 and (os.cpu_count() or 1) >= 2):
+        pid = os.fork()
+        if pid == 0:
+            try:                           # the child: fill the cache, print nothing, leave
+                from ..common import progress
+                from ..specification import initial_errors as IE
+                progress.disable()
+                IE.envelope_bounds(p)
+                checks.json_extra(p)
+                checks.initial_json_extra(p)
+            except BaseException:          # noqa: BLE001 - the parent computes what is missing
+                pass
+            finally:
+                os._exit(0)
+    try:
+        yield
+    except BaseException:
+        if pid is not None:
+            os.kill(pid, signal.SIGTERM)
+        raise
+    finally:
+        if pid is not None:
+            try:
+                os.waitpid(pid, 0)
+            except ChildProcessError:
+                pass
 
 
 def compute(p: Parameters) -> dict:
