@@ -168,6 +168,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_codegen.py
 	$(BIN)/python benchmarks/bench_strapdown.py
 	$(BIN)/python benchmarks/bench_envelope.py
+	$(BIN)/python benchmarks/bench_stages.py
 	$(BIN)/python benchmarks/bench_envelope_js.py
 	$(BIN)/python benchmarks/bench_allocation_js.py
 	$(BIN)/python benchmarks/bench_joint_js.py
