@@ -14,7 +14,9 @@
  *     found so far, then the exact oracle (the support function of the axes'
  *     vectors, budget.support's arc walk, with the crossing order of every column
  *     sorted once as budget.SortedSupport does) for the most violated columns of
- *     every flight (CUTS_PER_FLIGHT), until none is violated; the governing joint
+ *     every flight (CUTS_PER_FLIGHT), until none is violated (computed only at the
+ *     columns whose triangle-inequality bound can reach the largest loads: screened,
+ *     firstCut; the same columns and numbers as the full oracle); the governing joint
  *     flight and the next largest (REFINE_FLIGHTS in all) refined and flown at
  *     FINE_DT, their cuts added, solved again; the
  *     allocation then pulled back towards the conservative one to cover the
@@ -161,64 +163,84 @@ function AllocationModule(root) {
     tm.sorted = {order: order, s0: s0};
   }
 
+  /* the support of column k of tm, its axes scaled by ``scale`` (every one positive):
+     its value, and its direction written to u[2k], u[2k + 1] (budget.SortedSupport.value
+     of one column) */
+  function column(tm, k, scale, u) {
+    const C = tm.C, order = tm.sorted.order, s0 = tm.sorted.s0, o = k * N_AXES;
+    let vx = 0.0, vy = 0.0;
+    for (let a = 0; a < N_AXES; a++) {
+      const s = s0[o + a] * scale[a];
+      vx += s * C[(o + a) * 2]; vy += s * C[(o + a) * 2 + 1];
+    }
+    // the arcs' sums; the longest by its squared length (Math.hypot is slow), then
+    // the direction of the first arc within ARC_TIE of it (budget._best_arc)
+    AX[0] = vx; AY[0] = vy;
+    let sq = vx * vx + vy * vy;
+    for (let j = 0; j + 1 < N_AXES; j++) {
+      const a = order[o + j], s = 2.0 * s0[o + a] * scale[a];
+      vx -= s * C[(o + a) * 2]; vy -= s * C[(o + a) * 2 + 1];
+      AX[j + 1] = vx; AY[j + 1] = vy;
+      const len = vx * vx + vy * vy;
+      if (len > sq) sq = len;
+    }
+    let best = 0.0;
+    u[2 * k] = 1.0; u[2 * k + 1] = 0.0;
+    if (sq > 0) {
+      const tie = (1 - ARC_TIE) * (1 - ARC_TIE) * sq;
+      let first = -1;
+      for (let j = 0; j < N_AXES; j++) {
+        const len = AX[j] * AX[j] + AY[j] * AY[j];
+        if (len === sq) best = Math.hypot(AX[j], AY[j]);
+        if (first < 0 && len >= tie) first = j;
+      }
+      const len = Math.hypot(AX[first], AY[first]);
+      u[2 * k] = AX[first] / len; u[2 * k + 1] = AY[first] / len;
+    }
+    return best;
+  }
+
+  /* |x| of every axis (its row's fraction), and whether every one is positive */
+  function axisScale(x) {
+    const scale = new Float64Array(N_AXES);
+    let positive = true;
+    for (let a = 0; a < N_AXES; a++) { scale[a] = Math.abs(x[ROWS[a]]); if (!(scale[a] > 0)) positive = false; }
+    return [scale, positive];
+  }
+
   /* Σᵢ xᵢ wᵢ(t, u*) + z·r(t) at every column of tm with the worst u*: {g, u}
      (budget.Terms.peak / Batch.load) */
   function load(tm, x, z) {
     const n = tm.n, C = tm.C, g = new Float64Array(n), u = new Float64Array(2 * n);
-    const scale = new Float64Array(N_AXES);
-    let positive = true;
-    for (let a = 0; a < N_AXES; a++) { scale[a] = Math.abs(x[ROWS[a]]); if (!(scale[a] > 0)) positive = false; }
+    const [scale, positive] = axisScale(x);
     if (positive) {
       if (!tm.sorted) sortColumns(tm);
-      const order = tm.sorted.order, s0 = tm.sorted.s0;
-      for (let k = 0; k < n; k++) {
-        const o = k * N_AXES;
-        let vx = 0.0, vy = 0.0;
-        for (let a = 0; a < N_AXES; a++) {
-          const s = s0[o + a] * scale[a];
-          vx += s * C[(o + a) * 2]; vy += s * C[(o + a) * 2 + 1];
-        }
-        // the arcs' sums; the longest by its squared length (Math.hypot is slow), then
-        // the direction of the first arc within ARC_TIE of it (budget._best_arc)
-        AX[0] = vx; AY[0] = vy;
-        let sq = vx * vx + vy * vy;
-        for (let j = 0; j + 1 < N_AXES; j++) {
-          const a = order[o + j], s = 2.0 * s0[o + a] * scale[a];
-          vx -= s * C[(o + a) * 2]; vy -= s * C[(o + a) * 2 + 1];
-          AX[j + 1] = vx; AY[j + 1] = vy;
-          const len = vx * vx + vy * vy;
-          if (len > sq) sq = len;
-        }
-        let best = 0.0;
-        u[2 * k] = 1.0; u[2 * k + 1] = 0.0;
-        if (sq > 0) {
-          const tie = (1 - ARC_TIE) * (1 - ARC_TIE) * sq;
-          let first = -1;
-          for (let j = 0; j < N_AXES; j++) {
-            const len = AX[j] * AX[j] + AY[j] * AY[j];
-            if (len === sq) best = Math.hypot(AX[j], AY[j]);
-            if (first < 0 && len >= tie) first = j;
-          }
-          const len = Math.hypot(AX[first], AY[first]);
-          u[2 * k] = AX[first] / len; u[2 * k + 1] = AY[first] / len;
-        }
-        g[k] = best + z * tm.r[k];
-      }
+      for (let k = 0; k < n; k++) g[k] = column(tm, k, scale, u) + z * tm.r[k];
       return {g: g, u: u};
     }
     // a row at zero (the first cuts): the support of the other axes alone
+    const live = liveSupport();
+    for (let k = 0; k < n; k++) g[k] = live(tm, k, scale, u) + z * tm.r[k];
+    return {g: g, u: u};
+  }
+
+  /* the support of column k of tm over the axes scaled above zero alone (a row at
+     zero moves the first arc: JointModel.support sorts the live axes' normals),
+     its direction written to u[2k], u[2k + 1]; a function with its own work arrays */
+  function liveSupport() {
     const cx = new Float64Array(N_AXES), cy = new Float64Array(N_AXES);
     const work = {br: new Float64Array(N_AXES), order: new Int32Array(N_AXES), s0: new Float64Array(N_AXES)};
-    for (let k = 0; k < n; k++) {
+    return (tm, k, scale, u) => {
+      const C = tm.C;
       let q = 0;
       for (let a = 0; a < N_AXES; a++) {
         if (!(scale[a] > 0)) continue;
         cx[q] = C[(k * N_AXES + a) * 2] * scale[a]; cy[q] = C[(k * N_AXES + a) * 2 + 1] * scale[a]; q++;
       }
       const [v, ux, uy] = JM.support(cx, cy, q, work);
-      g[k] = v + z * tm.r[k]; u[2 * k] = ux; u[2 * k + 1] = uy;
-    }
-    return {g: g, u: u};
+      u[2 * k] = ux; u[2 * k + 1] = uy;
+      return v;
+    };
   }
 
   /* the cut at column k of tm and direction (ux, uy): (wᵢ, r) (budget.Terms.w) */
@@ -243,6 +265,124 @@ function AllocationModule(root) {
       cols = idx.slice(0, CUTS_PER_FLIGHT);
     }
     return {top: top, cols: cols, u: u, g: g};
+  }
+
+  /* the lengths of each row's vectors at every column of tm: N[k·R + i] = Σ |Êₐ(k)|
+     over the axes a of row i (R rows), once a flight */
+  function rowNorms(tm) {
+    const R = KEYS.length, N = new Float64Array(tm.n * R), C = tm.C;
+    for (let k = 0; k < tm.n; k++) {
+      for (let a = 0; a < N_AXES; a++) {
+        const o = (k * N_AXES + a) * 2;
+        N[k * R + ROWS[a]] += Math.sqrt(C[o] * C[o] + C[o + 1] * C[o + 1]);
+      }
+    }
+    tm.norms = N;
+  }
+
+  /* worst(tm, x, z, count > 1), computing the support only where it can matter:
+     a column's load is at most its bound Σᵢ |xᵢ|·Nᵢ(k) + z·r(k) (the triangle
+     inequality, rowNorms; widened by 1e-12 for rounding), so a column whose bound
+     is under the count-th largest load found cannot be among the count largest.
+     The columns of the largest bounds are computed first, then every other one
+     whose bound reaches the count-th largest so far. With ``above``: null when no
+     column's bound exceeds it (none can be violated). The same loads, columns (in
+     worst's order: the largest first, among equal loads the last column first for
+     count > 1, the first for count = 1) and directions at those columns as worst;
+     tested equal under Node (tests/test_allocation_js.py). {top, cols, u}. */
+  function screened(tm, x, z, count, above) {
+    const [scale, positive] = axisScale(x);
+    if (!positive) {
+      const w = worst(tm, x, z, count > 1);
+      return above !== undefined && !(w.top > above) ? null : w;
+    }
+    if (!tm.sorted) sortColumns(tm);
+    if (!tm.norms) rowNorms(tm);
+    const n = tm.n, R = KEYS.length, N = tm.norms, r = tm.r;
+    const ax = new Float64Array(R);
+    for (let i = 0; i < R; i++) ax[i] = Math.abs(x[i]);
+    const ub = new Float64Array(n);
+    let ubMax = -Infinity;
+    for (let k = 0; k < n; k++) {
+      let s = 0.0;
+      for (let i = 0; i < R; i++) s += ax[i] * N[k * R + i];
+      ub[k] = (s + z * r[k]) * (1 + 1e-12);
+      if (ub[k] > ubMax) ubMax = ub[k];
+    }
+    if (above !== undefined && !(ubMax > above)) return null;
+    const u = new Float64Array(2 * n), done = new Uint8Array(n);
+    const topG = [], topK = [];
+    const later = count > 1;             // among equal loads: the last column first
+    const ahead = (g, k, j) => g > topG[j] || (g === topG[j] && (later ? k > topK[j] : k < topK[j]));
+    const take = (k) => {
+      done[k] = 1;
+      const g = column(tm, k, scale, u) + z * r[k];
+      let j = topG.length;
+      while (j > 0 && ahead(g, k, j - 1)) j--;
+      if (j < count) {
+        topG.splice(j, 0, g); topK.splice(j, 0, k);
+        if (topG.length > count) { topG.pop(); topK.pop(); }
+      }
+    };
+    const floor = () => (topG.length < count ? -Infinity : topG[count - 1]);
+    // the columns of the count largest bounds first: the floor rises at once
+    for (let c = 0; c < Math.min(count, n); c++) {
+      let m = -1;
+      for (let k = 0; k < n; k++) if (!done[k] && (m < 0 || ub[k] > ub[m])) m = k;
+      take(m);
+    }
+    for (let k = 0; k < n; k++) if (!done[k] && !(ub[k] < floor())) take(k);
+    const top = topG[0];
+    if (above !== undefined && !(top > above)) return null;
+    return {top: top, cols: topK.slice(), u: u};
+  }
+
+  /* the first cut of row i alone (x = eᵢ, z = 0): the first column, in flight order,
+     whose load is within CUT_TIE of the largest over every flight, [tm, k, u], or
+     null when the largest is zero. The loads are the support of row i's axes alone
+     (liveSupport), computed only where the column's bound Nᵢ(k) (rowNorms) can reach:
+     first the largest, over the flights in the order of their largest bounds, then
+     the first column within CUT_TIE of it. The same column and direction as
+     worst(tm, eᵢ, 0) over every flight and column. */
+  function firstCut(T, i) {
+    const R = KEYS.length, x = new Float64Array(R);
+    x[i] = 1.0;
+    const [scale] = axisScale(x);
+    const live = liveSupport();
+    const bound = T.map((tm) => {
+      if (!tm.norms) rowNorms(tm);
+      let b = 0.0;
+      for (let k = 0; k < tm.n; k++) b = Math.max(b, tm.norms[k * R + i]);
+      return b * (1 + 1e-12);
+    });
+    const byBound = T.map((_, t) => t).sort((a, b) => bound[b] - bound[a] || a - b);
+    const scratch = T.map(() => null);
+    const loadAt = (t, k) => {
+      if (scratch[t] === null) scratch[t] = {g: new Float64Array(T[t].n).fill(NaN), u: new Float64Array(2 * T[t].n)};
+      const s = scratch[t];
+      if (Number.isNaN(s.g[k])) s.g[k] = live(T[t], k, scale, s.u);
+      return s.g[k];
+    };
+    let largest = 0.0;
+    for (const t of byBound) {
+      if (bound[t] < largest) break;
+      const N = T[t].norms;
+      for (let k = 0; k < T[t].n; k++) {
+        if (N[k * R + i] * (1 + 1e-12) < largest) continue;
+        largest = Math.max(largest, loadAt(t, k));
+      }
+    }
+    if (!(largest > 0)) return null;
+    const floor = (1 - CUT_TIE) * largest;
+    for (let t = 0; t < T.length; t++) {
+      if (bound[t] < floor) continue;
+      const N = T[t].norms;
+      for (let k = 0; k < T[t].n; k++) {
+        if (N[k * R + i] * (1 + 1e-12) < floor) continue;
+        if (loadAt(t, k) >= floor) return [T[t], k, scratch[t].u];
+      }
+    }
+    return null;
   }
 
   /* ----------------------------------------------------------- the shape */
@@ -319,8 +459,8 @@ function AllocationModule(root) {
         const [x, z] = solve(cuts, method, costs, xLo, zLo, active, lp);
         let violated = false;
         for (const tm of T) {
-          const w = worst(tm, x, z, true);
-          if (w.top > 1 + TOL) {
+          const w = screened(tm, x, z, CUTS_PER_FLIGHT, 1 + TOL);
+          if (w !== null) {
             violated = true;
             for (const k of w.cols) add(tm, k, w.u);
           }
@@ -331,12 +471,13 @@ function AllocationModule(root) {
     }
 
     // the first cuts: every row alone at its published bound, the random rows alone
-    for (let i = 0; i <= n; i++) {
+    for (let i = 0; i < n; i++) {
+      const first = firstCut(T, i);
+      if (first !== null) add(first[0], first[1], first[2]);
+    }
+    {   // the random rows alone: their load is r(t), the first column of the largest
       const x0 = new Float64Array(n);
-      let z0 = 0.0;
-      if (i < n) x0[i] = 1.0; else z0 = 1.0;
-      // the first column (in flight order) within CUT_TIE of the largest
-      const loads = T.map((tm) => worst(tm, x0, z0, false));
+      const loads = T.map((tm) => worst(tm, x0, 1.0, false));
       const largest = Math.max(...loads.map((w) => w.top));
       const i0 = loads.findIndex((w) => w.top >= (1 - CUT_TIE) * largest);
       const g = loads[i0].g;
@@ -346,7 +487,7 @@ function AllocationModule(root) {
     }
     let [x, z] = converge();
 
-    const top = (tm, x, z) => worst(tm, x, z, false).top;
+    const top = (tm, x, z) => screened(tm, x, z, 1).top;
     const peakAll = (x, z) => Math.max(...T.map((tm) => top(tm, x, z)));
     const startTop = (g) => h === "outage" ? Math.max(0.0, P.outage - ES.duration(g, P)) : Math.max(0.0, P.outage - 1.0);
 
@@ -376,8 +517,8 @@ function AllocationModule(root) {
         if (rank === 0) { f = fRef; fine = fineRef; }
         const candidates = [fineRef].concat(fRef !== tm0.flight ? [terms(fRef, P, h, DT, A)] : []);
         for (const tm of candidates) {
-          const w = worst(tm, xs, zs, true);
-          if (w.top > 1 + REFINE_TOL) { add(tm, w.cols[0], w.u); added = true; }
+          const w = screened(tm, xs, zs, CUTS_PER_FLIGHT, 1 + REFINE_TOL);
+          if (w !== null) { add(tm, w.cols[0], w.u); added = true; }
           T.push(tm);
         }
       });
@@ -394,7 +535,7 @@ function AllocationModule(root) {
       z = zLo + theta * (z - zLo);
       peak = peakAll(x, z);
     }
-    const wf = worst(fine, x, z, false), j = wf.cols[0];
+    const wf = screened(fine, x, z, 1), j = wf.cols[0];
     const det = Math.max(...T.map((tm) => top(tm, x, 0.0)));
     let rMax = 0.0;
     for (let k = 0; k < fine.n; k++) rMax = Math.max(rMax, fine.r[k]);
@@ -405,7 +546,7 @@ function AllocationModule(root) {
   }
 
   const api = {allocate: allocate, initialBounds: initialBounds, conservative: conservative, weights: weights,
-    support: load, KEYS: KEYS, METHODS: METHODS};
+    support: load, worst: worst, screened: screened, N_AXES: N_AXES, KEYS: KEYS, METHODS: METHODS};
   root.Allocation = api;
   if (typeof module !== "undefined" && module.exports) module.exports = api;
 }

@@ -101,3 +101,58 @@ def test_the_vendored_solver_is_highs_js_as_published():
     import base64
     assert hashlib.sha256(base64.b64decode(data)).hexdigest() == named
     assert named == "f13134e3e335e7bad984ff12abeb41e86e0eeeb1752ae8a85322cc6839df8acd"
+
+
+#: the screened oracle against the full one: random flights (columns of random
+#: vectors, a few with equal loads), random fractions, both counts, with and
+#: without a level to exceed; every case must give the same top, columns and
+#: directions at those columns
+SCREENED = r"""
+const AL = require("./engine/allocation.js");
+let seed = 7;
+const rand = () => { seed = (seed * 16807) % 2147483647; return seed / 2147483647; };
+const R = AL.KEYS.length, A = AL.N_AXES;
+let cases = 0, bad = [];
+for (let f = 0; f < 40; f++) {
+  const n = 1 + Math.floor(rand() * 300);
+  const C = new Float64Array(n * A * 2), r = new Float64Array(n);
+  for (let k = 0; k < n; k++) {
+    const grow = (k + 1) / n;
+    for (let q = 0; q < 2 * A; q++) C[k * A * 2 + q] = (rand() - 0.5) * grow;
+    r[k] = rand() * grow;
+  }
+  if (n > 4) {      // a tie among the largest: the last column again two columns before it
+    for (let q = 0; q < 2 * A; q++) C[(n - 3) * A * 2 + q] = C[(n - 1) * A * 2 + q];
+    r[n - 3] = r[n - 1];
+  }
+  for (let trial = 0; trial < 6; trial++) {
+    const tm = {n: n, C: C, r: r, sorted: null};
+    const x = Array.from({length: R}, () => 0.05 + rand());
+    const z = rand();
+    for (const count of [1, 3]) {
+      const full = AL.worst(tm, x, z, count > 1);
+      for (const above of [undefined, 0.5 * full.top, full.top, 2 * full.top]) {
+        cases++;
+        const s = AL.screened(tm, x, z, count, above);
+        const want = above !== undefined && !(full.top > above) ? null : full;
+        if (want === null || s === null) { if (want !== s) bad.push([f, trial, count, above, "null"]); continue; }
+        const same = s.top === want.top && s.cols.length === want.cols.length &&
+          s.cols.every((k, j) => k === want.cols[j] && s.u[2 * k] === want.u[2 * k] && s.u[2 * k + 1] === want.u[2 * k + 1]);
+        if (!same) bad.push([f, trial, count, above, s.top, want.top, s.cols, want.cols]);
+      }
+    }
+  }
+}
+process.stdout.write(JSON.stringify({cases: cases, bad: bad.slice(0, 5)}));
+"""
+
+
+@needs_node
+def test_the_screened_oracle_is_the_full_one():
+    """allocation.js's screened (the support computed only at columns whose bound
+    can reach the largest loads) returns what worst returns: the same largest
+    load, the same columns in the same order (ties included) and directions."""
+    r = subprocess.run([NODE, "-e", SCREENED], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["cases"] > 1000 and out["bad"] == [], out
