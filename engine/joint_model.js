@@ -155,18 +155,34 @@ function JointModelModule(root) {
     };
   }
 
+  /* the step matrices computed so far, by a hash of the bits of their arguments
+     (the step's 11 midpoint values, then g, R, latitude, Ω and dt): each entry
+     [its arguments, Φ], an equal hash checked against the arguments themselves */
   const phiCache = new Map();
+  let phiCount = 0;
+  const KEY = new Float64Array(16), KEY_BITS = new Uint32Array(KEY.buffer);
   /* Φ = e^{F·dt} of the navigation block at one step's midpoint values */
   function navTransition(args, P, dt) {
-    const key = `${Array.prototype.join.call(args, " ")} ${P.gravity} ${P.radius} ${P.latitude} ${P.earth_rate} ${dt}`;
-    let Phi = phiCache.get(key);
-    if (Phi) return Phi;
+    KEY.set(args);
+    KEY[11] = P.gravity; KEY[12] = P.radius; KEY[13] = P.latitude; KEY[14] = P.earth_rate; KEY[15] = dt;
+    let h = 0x811c9dc5;                 // FNV-1a over the 32-bit words
+    for (let i = 0; i < KEY_BITS.length; i++) h = Math.imul(h ^ KEY_BITS[i], 0x01000193);
+    const bucket = phiCache.get(h);
+    if (bucket) {
+      for (const [key, Phi] of bucket) {
+        let same = true;
+        for (let i = 0; i < 16; i++) if (!Object.is(key[i], KEY[i])) { same = false; break; }
+        if (same) return Phi;
+      }
+    }
     const F = new Float64Array(49);
     LM.nav_block(F, ...args, P.gravity, P.radius, 1.0, 1.0);
     for (let i = 0; i < 49; i++) F[i] *= dt;
-    Phi = expm(F, 7);
-    if (phiCache.size > 20000) phiCache.clear();
-    phiCache.set(key, Phi);
+    const Phi = expm(F, 7);
+    if (phiCount > 20000) { phiCache.clear(); phiCount = 0; }
+    const entry = [Float64Array.from(KEY), Phi];
+    if (phiCache.has(h)) phiCache.get(h).push(entry); else phiCache.set(h, [entry]);
+    phiCount++;
     return Phi;
   }
 
