@@ -42,6 +42,23 @@ def test_pages_use_the_bundled_mathjax():
     assert "cdn.jsdelivr" not in page and "\\tag{6}" in page
 
 
+@needs_build
+def test_every_figure_is_announced_by_its_caption_not_its_file_name():
+    """A screen reader reads an image's alt: every <img> of the book's pages has a
+    text, not its file's name (glued figures had their path as alt)."""
+    from bs4 import BeautifulSoup
+    images, bad = 0, []
+    for page in HTML.rglob("*.html"):
+        if {"_static", "slides", "_sources"} & set(page.relative_to(HTML).parts):
+            continue
+        for img in BeautifulSoup(page.read_text(encoding="utf-8"), "html.parser").find_all("img"):
+            images += 1
+            alt = (img.get("alt") or "").strip()
+            if not alt or alt == img.get("src") or alt.lower().endswith((".png", ".svg", ".jpg")):
+                bad.append(f"{page.relative_to(HTML)}: {img.get('src')}")
+    assert images >= 30 and not bad, bad
+
+
 def test_checker_catches_a_cdn_script(tmp_path):
     html = tmp_path / "html"
     shutil.copytree(ROOT / "_vendor", html / "_static")

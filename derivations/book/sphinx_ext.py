@@ -12,7 +12,9 @@ solutions into one chapter before the bibliography, and :class:`TablesFit`
 gives every table that wraps column widths from its longest words (so no
 table runs into the margin). For HTML,
 :func:`drop_duplicate_inline_scripts` keeps sphinx-thebe's inline script from
-being declared twice on every page, and :func:`copy_engine` copies the page's
+being declared twice on every page, :class:`FigureAltText` gives every figure's
+image its caption as alternative text (a glued figure would otherwise be
+announced by its file name), and :func:`copy_engine` copies the page's
 engine (``engine/``, the project's own JavaScript) to ``_static/engine/``, beside
 the third-party code that ``html_static_path`` copies from ``_vendor/``.
 """
@@ -352,8 +354,34 @@ def _join_table_symbols(app, doctree, docname) -> None:
         join_symbols(table)
 
 
+def alt_text(figure: nodes.figure) -> str:
+    """A figure's caption as one line of plain text ("" without a caption)."""
+    cap = next(iter(figure.findall(nodes.caption)), None)
+    return " ".join(cap.astext().split()) if cap is not None else ""
+
+
+class FigureAltText(SphinxPostTransform):
+    """Every image of a captioned figure without its own alternative text gets
+    the caption as its ``alt`` (HTML writes the image's file name otherwise,
+    which is what a screen reader would read out)."""
+
+    default_priority = 920            # after myst-nb pastes the glued figures
+    formats = ("html",)
+
+    def run(self, **kwargs) -> None:
+        for fig in self.document.findall(nodes.figure):
+            text = alt_text(fig)
+            if not text:
+                continue
+            for img in fig.findall(nodes.image):
+                alt = img.get("alt", "").strip()
+                if not alt or alt == img.get("uri") or alt.lower().endswith((".png", ".svg", ".jpg")):
+                    img["alt"] = text
+
+
 def setup(app):
     app.connect("build-finished", _copy_engine)
+    app.add_post_transform(FigureAltText)
     app.add_post_transform(DropHiddenInput)
     app.add_post_transform(SolutionsAtTheEnd)
     app.add_post_transform(TablesFit)
