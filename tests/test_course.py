@@ -83,6 +83,35 @@ def test_slides_show_every_key_result():
     assert "http" not in html.replace("http-equiv", "")
 
 
+def test_a_built_figure_becomes_a_slide_with_its_caption_and_an_alt_text():
+    page = ('<figure class="align-default" id="fig-tilt"><img alt="../_images/a1.png" '
+            'src="../_images/a1.png" /><figcaption><p><span class="caption-number">Fig. 3 </span>'
+            '<span class="caption-text">Response to a tilt; see <a href="#eq-7">eq. (7)</a>.</span>'
+            '<a class="headerlink" href="#fig-tilt" title="Link to this image">#</a></p>'
+            '</figcaption></figure><figure><p>no image</p></figure>')
+    built = Path("/b/html")
+    (f,) = course.page_figures(page, built / "notebooks", built / "slides")
+    assert f.src == "../_images/a1.png"
+    assert f.alt == "Fig. 3 Response to a tilt; see eq. (7)."
+    assert "<a" not in f.caption and "Fig. 3" in f.caption and "eq. (7)" in f.caption
+    (g,) = course.page_figures(page, built / "book" / "deep", built / "slides")
+    assert g.src == "../book/_images/a1.png"
+    html = course.slides_html("notebooks/03_solution", figures=(f,))
+    assert '<img class="figure" src="../_images/a1.png" alt="Fig. 3 Response to a tilt; see eq. (7)."' in html
+    from derivations.book import problems
+    for q in problems.by_chapter()["notebooks/03_solution"]:
+        assert q.title[1:] in html
+
+
+def test_every_session_of_the_plan_has_slides():
+    c = course.load()
+    docs = course.slide_chapters(c)
+    assert len(set(map(course.slide_name, docs))) == len(docs)
+    for w in c.weeks:
+        for s in w["sessions"]:
+            assert [d for d in s["chapters"] if d in docs], s["title"]
+
+
 def test_the_earth_rate_split_frequencies_are_positive():
     # |Im λ| of the Schuler roots split by Ω_U: both must read positive, at every
     # latitude (issue 39: the course page showed Ω_U − √(Ω_U² + ν²), negative)

@@ -10,7 +10,10 @@ derivation before it is shown). Three readers:
 * the syllabus page (``book/course.md``, the ``course-syllabus`` directive of
   :mod:`derivations.book.course_ext`);
 * the guide box at the top of every chapter of the plan (same extension);
-* the slides (``tools/build_slides.py``, :func:`slides_html`).
+* the slides of every chapter of the plan (:func:`slides_html`, written by
+  :func:`derivations.book.course_ext.write_slides` into every HTML build): its
+  objectives, key results, the figures of its built page with their captions
+  (:func:`page_figures`), its problems and the instructor's misconceptions.
 
 :func:`load` validates the file (every chapter in the table of contents,
 every result known, the week and session structure) and raises
@@ -34,14 +37,7 @@ COURSE_FILE = ROOT / "book" / "course.yml"
 TOC_FILE = ROOT / "_toc.yml"
 
 __all__ = ["CourseError", "Chapter", "Course", "RESULTS", "load", "result", "chapter_titles",
-           "slides_html", "THEORY_CHAPTERS"]
-
-#: the chapters that get slides (the theory: each has key results)
-THEORY_CHAPTERS = ("notebooks/00_schuler_primer", "notebooks/01_error_models",
-                   "notebooks/02_channel_model", "notebooks/03_solution",
-                   "notebooks/04_levelling", "notebooks/05_heading_turn",
-                   "notebooks/06_maximum", "notebooks/06a_mechanisation",
-                   "notebooks/09a_random_errors", "notebooks/09c_kalman_lesson")
+           "slides_html", "Figure", "page_figures", "slide_chapters", "slide_name"]
 
 
 class CourseError(ValueError):
@@ -436,6 +432,8 @@ SLIDE_PAGE = """<!doctype html>
 .reveal h1 {{ font-size: 1.6em; }} .reveal h2 {{ font-size: 1.2em; }}
 .reveal .eq {{ font-size: 0.8em; }} .reveal ul {{ font-size: 0.75em; }}
 .reveal .note {{ font-size: 0.55em; color: #555; }}
+.reveal img.figure {{ max-height: 62vh; max-width: 92%; margin: 0 auto; border: 0; box-shadow: none; }}
+.reveal .caption {{ font-size: 0.45em; text-align: left; max-width: 90%; margin: 0.4em auto 0; }}
 </style>
 <script>
 window.MathJax = {{tex: {{inlineMath: [["\\\\(", "\\\\)"]], displayMath: [["\\\\[", "\\\\]"]]}},
@@ -464,16 +462,79 @@ Reveal.initialize({{hash: true, plugins: [RevealNotes]}}).then(function () {{
 """
 
 
+@dataclass(frozen=True)
+class Figure:
+    """One figure of a built chapter page, as its slide shows it: ``src`` the
+    image's path from the slides' folder, ``alt`` its alternative text, and
+    ``caption`` the caption's HTML as the page renders it (its number, its
+    text and math; links reduced to their text)."""
+    src: str
+    alt: str
+    caption: str
+
+
+def page_figures(page_html: str, page_dir: Path, slides_dir: Path) -> tuple:
+    """The figures of a built page (``page_html``, the HTML of the page in
+    ``page_dir``), in their order, with each image's path rewritten from
+    ``slides_dir``. A figure is a ``<figure>`` with an ``<img>``; its caption is
+    its ``<figcaption>``."""
+    import os
+
+    from bs4 import BeautifulSoup
+    soup = BeautifulSoup(page_html, "html.parser")
+    out = []
+    for fig in soup.find_all("figure"):
+        img = fig.find("img")
+        if img is None or not img.get("src"):
+            continue
+        cap = fig.find("figcaption")
+        if cap is not None:
+            for a in cap.find_all("a", class_="headerlink"):
+                a.decompose()
+            for a in cap.find_all("a"):
+                a.unwrap()
+            inner = cap.find("p") or cap
+            caption = "".join(str(c) for c in inner.contents).strip()
+            text = " ".join(inner.get_text().split())
+        else:
+            caption = text = ""
+        target = os.path.normpath(os.path.join(page_dir, img["src"]))
+        src = Path(os.path.relpath(target, slides_dir)).as_posix()
+        alt = (img.get("alt") or "").strip()
+        if not alt or alt == img["src"] or alt.lower().endswith((".png", ".svg", ".jpg")):
+            alt = text                  # a glued figure's alt is its file: the caption says more
+        out.append(Figure(src, alt, caption))
+    return tuple(out)
+
+
+def slide_chapters(course: Course | None = None) -> tuple:
+    """Every chapter of the plan, in the order of its sessions: each gets slides."""
+    course = course or load()
+    seen = []
+    for week in course.weeks:
+        for s in week["sessions"]:
+            seen += [d for d in s["chapters"] if d not in seen and course.chapter(d) is not None]
+    return tuple(seen)
+
+
+def slide_name(docname: str) -> str:
+    """The slides' file name (no suffix) of a chapter."""
+    return docname.split("/", 1)[1]
+
+
 def _equation_html(lhs: str, rhs: str) -> str:
     return f'<div class="eq">\\[{html.escape(lhs)} = {html.escape(rhs)}\\]</div>'
 
 
 def slides_html(docname: str, course: Course | None = None, static: str = "../_static/",
-                page: str | None = None, edition: str = "reader") -> str:
-    """The reveal.js slides of one chapter: its title, objectives, and each key
+                page: str | None = None, edition: str = "reader", figures: tuple = ()) -> str:
+    """The reveal.js slides of one chapter: its title, objectives, each key
     result derived (one slide each; the student edition's without the results
-    that answer a problem), with the instructor's timing as speaker notes.
-    ``static`` is the path to the book's ``_static/`` from the slide."""
+    that answer a problem), each figure of ``figures`` (:class:`Figure`, from the
+    chapter's built page: one slide each, with its caption), its problems (title
+    and level, no answer) and the instructor's misconceptions, with the timing
+    as speaker notes. ``static`` is the path to the book's ``_static/`` from the
+    slide."""
     course = course or load()
     ch = course.chapter(docname)
     if ch is None:
@@ -489,6 +550,16 @@ def slides_html(docname: str, course: Course | None = None, static: str = "../_s
     for text, name in ch.shown_results(edition):
         eqs = "".join(_equation_html(l, r) for l, r in result(name))
         parts.append(f"<section><h2>{html.escape(text[:1].upper() + text[1:])}</h2>{eqs}</section>")
+    for f in figures:
+        parts.append(f'<section><img class="figure" src="{html.escape(f.src)}" alt="{html.escape(f.alt)}">'
+                     f'<div class="caption">{f.caption}</div></section>')
+    from . import problems
+    mine = problems.by_chapter().get(docname, [])
+    if mine:
+        parts.append("<section><h2>Problems</h2><ul>"
+                     + "".join(f"<li>{problems.LEVELS[q.level]} {html.escape(q.title[:1].upper() + q.title[1:])}"
+                               f" <span class=\"note\">({html.escape(q.kind)})</span></li>" for q in mine)
+                     + "</ul></section>")
     if ch.misconceptions:
         parts.append("<section><h2>Watch out</h2><ul>"
                      + "".join(f"<li>{html.escape(m)}</li>" for m in ch.misconceptions)

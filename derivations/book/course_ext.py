@@ -193,8 +193,7 @@ class CourseSyllabus(Directive):
                     p += nodes.strong(text="Chapter: ")
                     p += _doc_ref(d, titles.get(d, d), docname)
                     sub += p
-                    if d in CO.THEORY_CHAPTERS:
-                        sub += _slides_link(d, "../")
+                    sub += _slides_link(d, "../")
                     sub += _chapter_body(ch, docname, titles, ed=edition(app))
                     if edition(app) != "student":
                         sub += _instructor(ch)
@@ -208,11 +207,10 @@ class CourseSyllabus(Directive):
 # --------------------------------------------------------------------------
 
 def _slides_link(docname: str, up: str) -> nodes.Element:
-    """"Slides of the key results", in the HTML only (they are HTML themselves)."""
+    """"Slides of the chapter", in the HTML only (they are HTML themselves)."""
     only = addnodes.only(expr="html")
     p = nodes.paragraph()
-    name = docname.split("/", 1)[1]
-    p += nodes.reference("", "Slides of the chapter's key results", refuri=f"{up}{SLIDES}/{name}.html")
+    p += nodes.reference("", "Slides of the chapter", refuri=f"{up}{SLIDES}/{CO.slide_name(docname)}.html")
     only += p
     return only
 
@@ -232,8 +230,7 @@ def _guide(app, docname: str):
     box += p
     for node in _chapter_body(ch, docname, titles, ed=edition(app)):
         box += node
-    if docname in CO.THEORY_CHAPTERS:
-        box += _slides_link(docname, "../")
+    box += _slides_link(docname, "../")
     only = addnodes.only(expr="edition_instructor")
     only += _instructor(ch)
     box += only
@@ -425,18 +422,22 @@ def write_student_notebooks(app, exception) -> None:
 
 
 def write_slides(app, exception) -> None:
-    """The slides of every theory chapter, into the HTML output (every edition)."""
+    """The slides of every chapter of the plan, into the HTML output (every
+    edition), each with the figures of the chapter's page as this build wrote it
+    (so an edition's slides show what its pages show)."""
     if exception is not None or app.builder.format != "html":
         return
-    target = Path(app.outdir) / SLIDES
+    out = Path(app.outdir)
+    target = out / SLIDES
     target.mkdir(parents=True, exist_ok=True)
     course = CO.load()
-    for doc in CO.THEORY_CHAPTERS:
-        if course.chapter(doc) is None:
-            continue
-        name = doc.split("/", 1)[1]
-        (target / f"{name}.html").write_text(
-            CO.slides_html(doc, course, static="../_static/", page=f"../{doc}.html", edition=edition(app)),
+    for doc in CO.slide_chapters(course):
+        page = out / f"{doc}.html"
+        figures = (CO.page_figures(page.read_text(encoding="utf-8"), page.parent, target)
+                   if page.is_file() else ())
+        (target / f"{CO.slide_name(doc)}.html").write_text(
+            CO.slides_html(doc, course, static="../_static/", page=f"../{doc}.html",
+                           edition=edition(app), figures=figures),
             encoding="utf-8")
 
 

@@ -7,8 +7,8 @@ pressed; after it, the closed form drawn by the generated JavaScript equals the
 Python closed form (derivations.book.lab.closed_form) and the simulated peak
 the strapdown run scaled to the figure; a prediction at the simulated peak is
 judged within the tolerance, one at twice it is not; changing the error hides
-the result again. The slides of every theory chapter load offline and typeset
-their key results.
+the result again. The slides of every chapter of the course load offline,
+typeset their key results and show the chapter's figures.
 """
 
 from __future__ import annotations
@@ -86,21 +86,45 @@ def test_a_wrong_prediction_is_outside_and_a_change_hides_the_result(page):
     assert page.locator("div.lab-widget .lab-result *").count() == 0
 
 
-@pytest.mark.parametrize("doc", course.THEORY_CHAPTERS)
-def test_the_slides_load_offline_and_typeset(book_browser, doc):
-    path = (HTML / "slides" / f"{doc.split('/', 1)[1]}.html").resolve()
-    assert path.is_file(), f"{path} not built"
-    errors: list[str] = []
+def _page_figures(doc: str) -> int:
+    """The figures of the chapter's built page, counted apart from the slides' code."""
+    from bs4 import BeautifulSoup
+    soup = BeautifulSoup((HTML / f"{doc}.html").read_text(encoding="utf-8"), "html.parser")
+    return len(soup.select("figure img"))
+
+
+def test_the_slides_of_every_chapter_load_offline_typeset_and_show_its_figures(book_browser):
+    """Every chapter of the course plan has slides (every session is covered); each
+    deck shows its key results typeset, every figure of the chapter's page with a
+    loaded image, and its problems."""
+    from derivations.book import problems
+    c = course.load()
+    docs = course.slide_chapters(c)
+    sessions = [s for w in c.weeks for s in w["sessions"]]
+    assert all(any(d in docs for d in s["chapters"]) for s in sessions)
     pg = book_browser.context.new_page()
+    errors: list[str] = []
     pg.on("pageerror", lambda e: errors.append(str(e)))
     start = len(book_browser.blocked)
-    pg.goto(path.as_uri(), wait_until="load")
-    pg.wait_for_selector(".reveal.ready")
-    n = pg.locator(".reveal .slides > section").count()
-    ch = course.load().chapter(doc)
-    assert n == 2 + len(ch.results) + (1 if ch.misconceptions else 0)
-    if ch.results:
-        pg.wait_for_function("document.querySelectorAll('.reveal mjx-container').length > 0", timeout=20000)
-        assert pg.locator(".reveal mjx-container merror").count() == 0
+    shown = 0
+    for doc in docs:
+        path = (HTML / "slides" / f"{course.slide_name(doc)}.html").resolve()
+        assert path.is_file(), f"{path} not built"
+        pg.goto(path.as_uri(), wait_until="load")
+        pg.wait_for_selector(".reveal.ready")
+        ch = c.chapter(doc)
+        figures = _page_figures(doc)
+        has_problems = bool(problems.by_chapter().get(doc))
+        n = pg.locator(".reveal .slides > section").count()
+        assert n == 2 + len(ch.results) + figures + has_problems + bool(ch.misconceptions), doc
+        loaded = pg.evaluate("Array.from(document.querySelectorAll('.reveal img.figure'))"
+                             ".map(i => i.complete && i.naturalWidth > 0)")
+        assert loaded == [True] * figures, doc
+        shown += figures
+        if ch.results:
+            pg.wait_for_function("document.querySelectorAll('.reveal mjx-container').length > 0",
+                                 timeout=20000)
+            assert pg.locator(".reveal mjx-container merror").count() == 0, doc
     pg.close()
+    assert shown >= 20                       # the chapters' figures are on the slides
     assert not errors and book_browser.blocked[start:] == []
