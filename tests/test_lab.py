@@ -68,6 +68,34 @@ def test_the_widget_carries_per_unit_curves_that_scale_to_the_simulation():
     assert set(data["args"]) == set(codegen.ARG_NAMES)
 
 
+def test_what_the_page_reveals_is_not_the_answer_of_the_lab_problems():
+    """The lab's problems fly their own turn: the page's reveal at any figure (its
+    closed form and its simulated curve, linear in the figure) is the lab's 180°
+    flight, whose peak at the problem's figure misses the problem's key."""
+    from derivations.book import problems
+    from derivations.specification import predict as PR
+    data = lab.widget_data(P)
+    rows = {r["key"]: r for r in data["rows"]}
+    for label, key in (("pr-lab-predict", "accel.bias"), ("pr-lab-run", "gyro.misalignment")):
+        d = problems.data(label)
+        assert d["turn_deg"] != 180
+        b = PR.read_figure(key, d["figure"])
+        revealed = {"simulated": max(rows[key]["per_unit"]) * b,
+                    "closed form": lab.closed_form(key, b, P).peak}
+        for what, peak in revealed.items():
+            assert not problems.check_answer(label, f"{peak / 1e3:.3f} km").ok, (label, what)
+        assert problems.check_answer(label, f"{problems.value(label):.3f} km").ok
+    # and on the lab's own flight the reveal would have been the answer
+    b = PR.read_figure("gyro.misalignment", problems.data("pr-lab-run")["figure"])
+    assert math.isclose(lab.simulate("gyro.misalignment", b, P).peak,
+                        max(rows["gyro.misalignment"]["per_unit"]) * b, rel_tol=0.01)
+
+
+def test_the_simulated_turn_is_checked():
+    with pytest.raises(ValueError, match="delta_psi"):
+        lab.simulate("gyro.misalignment", 1e-5, P, delta_psi=0.0)
+
+
 LAB_JS = Path(__file__).resolve().parent.parent / "engine" / "lab.js"
 
 

@@ -59,10 +59,11 @@ def _num(p: Parameters) -> dict:
             S.t_out: p.outage}
 
 
-def _trajectory(key: str, p: Parameters):
+def _trajectory(key: str, p: Parameters, delta_psi: float = math.pi):
     flown = trajectory_row(key, p)
     return sd.row_trajectory(flown, speed=p.speed, bank=p.bank, delta_v=p.delta_v, outage=p.outage,
-                             altitude=p.altitude, latitude=p.latitude, roll_rate=p.roll_rate, dt=DT)
+                             altitude=p.altitude, latitude=p.latitude, roll_rate=p.roll_rate, dt=DT,
+                             delta_psi=delta_psi)
 
 
 def _manoeuvre_middle(traj) -> float:
@@ -112,10 +113,16 @@ class Simulated:
     linearity: float           # all-at-once run against the superposition, fraction of the peak
 
 
-def simulate(key: str, b_si: float, p: Parameters) -> Simulated:
-    """The strapdown simulation of the row at ``b_si`` (every axis, worst signs)."""
+def simulate(key: str, b_si: float, p: Parameters, delta_psi: float = math.pi) -> Simulated:
+    """The strapdown simulation of the row at ``b_si`` (every axis, worst signs).
+
+    ``delta_psi`` [rad, in (0, 2π]]: the heading change of the row's turn (the
+    lab's flight turns by 180°; a problem may fly another); a row flown on a
+    speed change or in straight flight ignores it."""
+    if not 0.0 < delta_psi <= 2 * math.pi:
+        raise ValueError(f"delta_psi: {delta_psi!r} rad is outside (0, 2π]")
     sensor, kind, _, window, _, _ = sd.ROWS[sd_row(key)]
-    traj = _trajectory(key, p)
+    traj = _trajectory(key, p, delta_psi)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         wc = sd.worst_case_peak(traj, sensor, kind, b_si, window, p.outage)

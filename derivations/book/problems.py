@@ -660,24 +660,33 @@ def _mech_no_coning():
 # --- the lab ---------------------------------------------------------------------------
 
 @_problem("pr-lab-predict", "lab_strapdown", 1, "numeric", "predict the bias's peak",
-          {"figure": "100 ug0"})
+          {"figure": "100 ug0", "turn_deg": 90})
 def _lab_predict():
+    # its own flight: the lab's turns by 180°, so the lab's reveal is not this answer
     from ..specification import predict as PR
-    from ..theory import bounds
+    from ..theory import bounds, channel, turn
     p = _params()
-    b = PR.read_figure("accel.bias", DATA["pr-lab-predict"]["figure"])
-    row = bounds.rows()["accel.bias"]
-    peak = _earth(row.peak["worst"].subs(S.bound, b), p)
-    return Number(peak / 1e3, "km", 0.01, "rounding")
+    d = DATA["pr-lab-predict"]
+    b = PR.read_figure("accel.bias", d["figure"])
+    dalpha, step = channel.tilt_step_response()
+    tilt = sp.Symbol("tilt", positive=True)
+    peak, _ = bounds.maximise(-step.subs(dalpha, tilt))          # |δp| of a tilt step
+    _, mag2 = turn.residual_after_heading_change(sp.rad(d["turn_deg"]))
+    worst = {s: 0 for s in S.accel_mis.values()}
+    worst.update({S.accel_bias["X"]: S.bound, S.accel_bias["Z"]: S.bound})
+    left = sp.sqrt(sp.simplify(mag2.subs(worst))) / S.g          # the tilt step the turn leaves
+    km = _earth(peak["worst"].subs(tilt, left).subs(S.bound, b), p) / 1e3
+    return Number(km, "km", 0.01, "rounding")
 
 
 @_problem("pr-lab-run", "lab_strapdown", 2, "simulation", "simulate a gyro misalignment",
-          {"figure": "10 arcsec"})
+          {"figure": "10 arcsec", "turn_deg": 90})
 def _lab_run():
     from ..specification import predict as PR
     from . import lab
-    b = PR.read_figure("gyro.misalignment", DATA["pr-lab-run"]["figure"])
-    sim = lab.simulate("gyro.misalignment", b, _params())
+    d = DATA["pr-lab-run"]
+    b = PR.read_figure("gyro.misalignment", d["figure"])
+    sim = lab.simulate("gyro.misalignment", b, _params(), delta_psi=math.radians(d["turn_deg"]))
     return Number(sim.peak / 1e3, "km", 0.02, "your time step")
 
 
