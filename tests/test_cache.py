@@ -24,7 +24,7 @@ def test_a_changed_source_changes_the_key_and_an_output_does_not(tmp_path):
     base = cache.source_hash(pkg)
     assert base == cache.source_hash(cache.PACKAGE)       # the copy hashes as the package
     turn = pkg / "theory" / "turn.py"
-    turn.write_text(turn.read_text() + "\n# an edit\n")
+    turn.write_text(turn.read_text() + "\nAN_EDIT = 1\n")
     edited = cache.source_hash(pkg)
     assert edited != base
     (pkg / "generated" / "table_bounds.py").write_text("# regenerated\n")
@@ -33,8 +33,36 @@ def test_a_changed_source_changes_the_key_and_an_output_does_not(tmp_path):
     assert cache.source_hash(pkg) != edited              # a new source is a source
 
 
-def _edit(path, text="\n# an edit\n"):
+def _edit(path, text="\nAN_EDIT = 1\n"):
     path.write_text(path.read_text() + text)
+
+
+def test_prose_is_not_part_of_the_key_and_code_is(tmp_path):
+    """A docstring, a comment or a blank line edited keeps the key of every result
+    that depends on the module; a changed literal does not."""
+    pkg = _copy_package(tmp_path)
+
+    def key():
+        return cache.dependency_hash(("derivations.specification.envelope",), pkg)
+    base = key()
+    env = pkg / "specification" / "envelope.py"
+    text = env.read_text()
+    doc_end = text.index('"""', 3)
+    env.write_text(text[:doc_end] + "A typo fixed in the essay.\n" + text[doc_end:] + "\n\n# a comment\n")
+    assert key() == base
+    env.write_text(env.read_text() + "def _later():\n    \"\"\"Says what it does.\"\"\"\n    return 1\n")
+    prose = key()
+    assert prose != base                                  # a new function is code
+    env.write_text(env.read_text().replace('"""Says what it does."""', '"""Says it better."""'))
+    assert key() == prose
+    env.write_text(env.read_text().replace("return 1\n", "return 2\n"))
+    assert key() != prose
+    env.write_text(text)
+    assert key() == base
+    (pkg / "theory" / "turn.py").write_text((pkg / "theory" / "turn.py").read_text() + "\n# a note\n")
+    assert key() == base and cache.source_hash(pkg) == cache.source_hash(cache.PACKAGE)
+    (pkg / "theory" / "broken.py").write_text("def (:\n")          # keyed on its bytes
+    assert cache.source_hash(pkg) != cache.source_hash(cache.PACKAGE)
 
 
 def test_a_result_is_keyed_on_the_sources_it_depends_on(tmp_path):

@@ -79,10 +79,13 @@ def code_hash(notebook: Path) -> str:
 
 
 def package_hash() -> str:
+    """sha256 of every source of the package (names and code: a docstring or a
+    comment is not code, :func:`derivations.common.cache.code_of`)."""
+    from ..common.cache import code_of
     h = hashlib.sha256()
     for path in sorted(PACKAGE.rglob("*.py")):
         name = path.relative_to(PACKAGE).as_posix()
-        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+        h.update(name.encode() + b"\0" + code_of(path) + b"\0")
     return h.hexdigest()
 
 

@@ -7,16 +7,19 @@ folder named by ``DERIVATIONS_CACHE``; ``DERIVATIONS_CACHE=off`` disables the
 cache), in a file whose name is a hash of
 
 * the function's name and arguments (``sympy.srepr``),
-* the source files the function can depend on: its module and every module of
-  the package it imports, directly or through another, at the top of a file or
-  inside a function (read from the sources, :func:`dependencies`), with the
-  packages' ``__init__`` files on the way (a generated module it imports
-  included: that is the code it runs),
+* the code of the source files the function can depend on: its module and
+  every module of the package it imports, directly or through another, at the
+  top of a file or inside a function (read from the sources,
+  :func:`dependencies`), with the packages' ``__init__`` files on the way (a
+  generated module it imports included: that is the code it runs); the code is
+  the file's syntax tree without its docstrings (:func:`code_of`), so prose,
+  comments and layout are not part of the key,
 * SymPy's, NumPy's, pyins' and Python's versions.
 
-So an edit of a module the result depends on (or a SymPy upgrade) gives a new
-key and the next call re-derives, while an edit elsewhere (a comment of
-``book/display.py`` for the envelope search) keeps it; the notebooks, the
+So an edit of the code of a module the result depends on (or a SymPy upgrade)
+gives a new key and the next call re-derives, while an edit elsewhere (any
+line of ``book/display.py`` for the envelope search), or of a docstring or a
+comment anywhere, keeps it; the notebooks, the
 command line and the tests share the same files. A missing, unreadable or corrupt file is recomputed and rewritten
 (written to a temporary name, then renamed, so a reader never sees half a
 file). A function of the parameters takes them as an argument (a frozen
@@ -61,12 +64,38 @@ def source_files(package: Path = PACKAGE) -> list[Path]:
                   if p.relative_to(package).as_posix() not in NOT_SOURCES)
 
 
+@functools.lru_cache(maxsize=1024)
+def _code(source: bytes, filename: str) -> bytes:
+    tree = ast.parse(source, filename=filename)
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if (body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+                    and isinstance(body[0].value.value, str)):
+                node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False).encode()
+
+
+def code_of(path: Path) -> bytes:
+    """The code of the source file ``path`` as a key holds it: its syntax tree
+    (no comments, no layout, no line numbers) with every module, class and
+    function docstring dropped. Two files that differ only in prose have the
+    same code; a changed statement, name or literal changes it. A file that
+    does not parse keys on its bytes (it cannot run either)."""
+    source = Path(path).read_bytes()
+    try:
+        return _code(source, str(path))
+    except (SyntaxError, ValueError):
+        return source
+
+
 def source_hash(package: Path = PACKAGE) -> str:
-    """sha256 of the sources (names and bytes), SymPy's and Python's versions."""
+    """sha256 of the sources (names and code, :func:`code_of`), SymPy's and
+    Python's versions."""
     h = hashlib.sha256(_versions())
     for path in source_files(package):
         name = path.relative_to(package).as_posix()
-        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+        h.update(name.encode() + b"\0" + code_of(path) + b"\0")
     return h.hexdigest()
 
 
@@ -147,10 +176,11 @@ def _versions() -> bytes:
 
 
 def dependency_hash(names, package: Path = PACKAGE) -> str:
-    """sha256 of :func:`dependencies` (names and bytes) and the libraries' versions."""
+    """sha256 of :func:`dependencies` (names and code, :func:`code_of`) and the
+    libraries' versions."""
     h = hashlib.sha256(_versions())
     for path in dependencies(tuple(names), package):
-        h.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+        h.update(path.relative_to(package).as_posix().encode() + b"\0" + code_of(path) + b"\0")
     return h.hexdigest()
 
 
