@@ -106,7 +106,7 @@ def _orders(p: Parameters):
 
 
 def flights(p: Parameters, timing: bool = True) -> list[Flight]:
-    """The enumerated flights of the envelope (see the module docstring).
+    """The enumerated flights of the envelope (docs/modules/specification_envelope.md).
 
     A sequence is kept only if every turn fits the roll rate and bank (the
     heading change of the roll-in and roll-out ramps alone must not exceed

@@ -28,6 +28,9 @@ from . import windows as WI
 
 @dataclass(frozen=True)
 class FlightSummary:
+    """What the chapter shows of one sample flight flown: per window (arrays in window
+    order) its loss [s], position [deg], verdict, error over δr and reasons."""
+
     name: str
     kind: str
     hours: float                 # the track's duration [h]
@@ -57,7 +60,33 @@ def _summary(f: FL.Flown, kind: str) -> FlightSummary:
 
 
 def fly_samples(names, p: Parameters, step: float, unit: ER.Unit) -> tuple[list, list]:
-    """``(summaries, refused)`` of the sample flights ``names`` (cached on disk)."""
+    """``(summaries, refused)`` of the sample flights ``names`` (cached on disk).
+
+    Parameters
+    ----------
+    names : iterable of str
+        Sample flights of ``traffic``'s wheel, by name
+        (:func:`derivations.flights.tracks.samples`).
+    p : Parameters
+        The parameter set (its ``source`` file name is not part of the cache key).
+    step : float
+        The time between two losses of GNSS [s].
+    unit : Unit
+        The figures flown (:func:`derivations.flights.error.allocated_unit` or
+        :func:`~derivations.flights.error.product_unit`).
+
+    Returns
+    -------
+    tuple of (list of FlightSummary, list of Refused)
+        The flights flown, in the order of ``names``: ``hours`` the track's duration
+        [h], ``flown_hours`` its segments' [h], ``flags`` ((reason, count), ...),
+        per window ``start_s`` [s] since the first sample, ``latitude`` and
+        ``longitude`` [deg] at the loss, ``inside`` (bool), ``peak_ratio`` [1],
+        ``reasons``; ``worst`` the worst window; ``track`` every 15th grid point's
+        (latitude, longitude) [deg]. And the samples refused, each with its reason
+        (not installed, or a :class:`~derivations.flights.tracks.TrackError`
+        without the file's path).
+    """
     return _fly_disk(tuple(names), replace(p, source=""), float(step), unit)
 
 
@@ -89,7 +118,24 @@ FIELDS = {"speed": ("flight.speed_min", "flight.speed"), "bank": ("manoeuvres.ba
 
 def smallest_cover(w: WI.Window, p: Parameters) -> list:
     """``[(field, now, needed)]``: each envelope field the window passes, and the value that
-    would hold it (climbs: out of the model's scope, its field is none)."""
+    would hold it (climbs: out of the model's scope, its field is none).
+
+    Parameters
+    ----------
+    w : Window
+        A judged window (:func:`derivations.flights.windows.judge`: its reasons and
+        facts).
+    p : Parameters
+        The envelope the window was judged against.
+
+    Returns
+    -------
+    list of tuple of (str, str, str)
+        Per passed limit: the parameter file's field (e.g. ``"manoeuvres.bank"``),
+        its value now and the value that would hold the window, as text with their
+        unit ([m/s], [deg] as ``°``, counts, ``true``/``false``, a sign); the speed
+        limits rounded outwards to whole m/s, the angles up to whole degrees.
+    """
     out = []
     kinds = {WI.reason_kind(r) for r in w.reasons}
     if "speed" in kinds:
@@ -123,7 +169,21 @@ def smallest_cover(w: WI.Window, p: Parameters) -> list:
 
 
 def per_kind(summaries) -> dict:
-    """``{kind: dict(flights, windows, inside_share, inside (ratios), outside (ratios))}``."""
+    """``{kind: dict(flights, windows, inside_share, inside (ratios), outside (ratios))}``.
+
+    Parameters
+    ----------
+    summaries : iterable of FlightSummary
+        The flights flown (:func:`fly_samples`).
+
+    Returns
+    -------
+    dict
+        Per kind (the sample folder): ``flights`` (count), ``hours`` (the flown
+        hours of the segments [h]), ``inside`` and ``outside`` (the windows' errors
+        over δr [1], arrays), ``windows`` (count) and ``inside_share`` (the share of
+        windows inside the envelope [0, 1]; 0 without windows).
+    """
     out = {}
     for s in summaries:
         d = out.setdefault(s.kind, {"flights": 0, "hours": 0.0, "inside": [], "outside": []})

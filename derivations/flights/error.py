@@ -10,7 +10,7 @@ the outage along the real ground speed, track and bank:
   search and the allocation fly, per unit error of every axis;
 * the errors left at the loss (heading, velocity): the derived navigation model
   with the Earth and transport rates (:func:`initial_errors.step_matrices`), at
-  the track's latitude;
+  the segment's mean latitude;
 * the random rows: k·σ(t) of the probability reading, which depends on the
   time since the loss only.
 
@@ -22,8 +22,9 @@ missing figures at zero, the errors at the loss as the aided filter leaves them
 for that unit). The deterministic part at each time is the worst case over
 every axis' sign together (:func:`budget.support`, exact), the random part
 adds k·σ; the window's error is the peak of their sum within the outage, as
-a ratio to δr, read every :data:`EVAL_EVERY` steps (the outage reading: whatever the parameter file's reading,
-the error is read within the outage, where GNSS returns).
+a ratio to δr, read every :data:`EVAL_EVERY` steps (the outage reading:
+whatever the parameter file's reading, the error is read within the outage,
+where GNSS returns).
 """
 from __future__ import annotations
 
@@ -59,6 +60,8 @@ class Unit:
     z: float = 0.0                 # the allocated random rows' fraction
 
     def random_radius(self, p: Parameters, times: np.ndarray) -> np.ndarray:
+        """k·σ(t) [m] of the unit's random rows at ``times`` [s] after the loss (held at
+        the outage beyond it)."""
         if self.random_kind == "allocated":
             if self.z == 0:
                 return np.zeros(len(times))
@@ -69,14 +72,54 @@ class Unit:
 
 def allocated_unit(p: Parameters) -> Unit:
     """The unit at its allocated limits (an unlimited row at zero: no flight of the
-    envelope needs it bounded)."""
+    envelope needs it bounded).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set whose joint budget allocates the limits
+        (:func:`derivations.specification.budget.bounds`).
+
+    Returns
+    -------
+    Unit
+        ``name`` ``"the unit at its allocated limits"``; ``scale``: ((row, limit), ...)
+        in ``budget.KEYS`` order, SI (``gyro.drift`` [rad/s], scale factors [1],
+        misalignments [rad], ``accel.bias`` [m/s²], ``initial.heading`` [rad],
+        ``initial.velocity`` [m/s]); ``random_kind`` ``"allocated"``; ``z``: the
+        random rows' allocated fraction of their single bounds [1].
+    """
     b = BU.bounds(p)
     scale = tuple((k, float(b[k]) if math.isfinite(b[k]) else 0.0) for k in BU.KEYS)
     return Unit("the unit at its allocated limits", scale, "allocated", (), float(BU.allocate(p).z))
 
 
 def product_unit(name: str, p: Parameters) -> Unit:
-    """A product's figures as its verdict flies them (ProductError for an unknown name)."""
+    """A product's figures as its verdict flies them (ProductError for an unknown name).
+
+    Parameters
+    ----------
+    name : str
+        The product, by its name or "manufacturer name", in ``products.yml``.
+    p : Parameters
+        The parameter set of the verdict
+        (:func:`derivations.specification.verdict.for_product`).
+
+    Returns
+    -------
+    Unit
+        ``name``: the product's; ``scale``: ((row, figure), ...) in ``budget.KEYS``
+        order, SI as in :func:`allocated_unit`, from the verdict's main scenario
+        (a missing figure at zero, the errors at the loss as the aided filter leaves
+        them for that unit); ``random_kind`` ``"product"``; ``random_figures``:
+        ((row, figure), ...) of the random rows, SI.
+
+    Raises
+    ------
+    derivations.specification.products.ProductError
+        ``name`` is not in the products file (one line naming the allowed products;
+        the command line's exit 2).
+    """
     from ..specification import products as PD
     from ..specification import verdict as V
     prod = PD.find(name)
@@ -103,7 +146,34 @@ def _initial_rows(seg, starts: np.ndarray, n: int, p: Parameters, Phi, inv) -> d
 
 
 def fly(m: Motion, wins: list, p: Parameters, unit: Unit) -> list:
-    """Fill ``peak_ratio``, ``at_s`` and ``parts`` of every window (in place; returned)."""
+    """Fill ``peak_ratio``, ``at_s`` and ``parts`` of every window (in place; returned).
+
+    Each window's sensor rows (:func:`derivations.specification.envelope.sampled_rows`)
+    and errors at the loss are flown along its segment's speed, track and bank; the
+    window's error is the peak of their worst case over every axis' sign together
+    (:func:`budget.support`) plus the random rows' k·σ, read every
+    :data:`EVAL_EVERY` grid points and at the end of the outage.
+
+    Parameters
+    ----------
+    m : Motion
+        The motion the windows were cut from.
+    wins : list of Window
+        Windows of ``m`` (:func:`derivations.flights.windows.windows`).
+    p : Parameters
+        The parameter set: ``outage`` [s], ``delta_r`` [m], the gravity, the Earth's
+        radius and the random reading (its ``latitude`` replaced by each segment's
+        mean latitude for the errors at the loss).
+    unit : Unit
+        The figures flown (:func:`allocated_unit` or :func:`product_unit`).
+
+    Returns
+    -------
+    list of Window
+        ``wins``, each with ``peak_ratio``: the peak of deterministic + random
+        error within the outage over δr [1]; ``at_s``: its time after the loss [s];
+        ``parts``: ``{"deterministic": [m], "random": [m]}`` at that time.
+    """
     n = samples_per_window(p)
     t = np.arange(n) * DT
     rand = unit.random_radius(p, t)

@@ -28,6 +28,9 @@ class TooShort(TRK.TrackError):
 
 @dataclass
 class Flown:
+    """One flight flown (:func:`fly`): the track, its motion, its windows (each with its
+    error), the unit flown and the parameter set."""
+
     track: TRK.Track
     motion: MO.Motion
     windows: list
@@ -51,7 +54,31 @@ class Flown:
 
 
 def prepare(tr: TRK.Track, p: Parameters, step: float = WI.STEP) -> tuple:
-    """The motion and the judged windows of a track (:class:`TooShort` if it has none)."""
+    """The motion and the judged windows of a track (:class:`TooShort` if it has none).
+
+    Parameters
+    ----------
+    tr : Track
+        The track, in SI (:func:`derivations.flights.tracks.read`).
+    p : Parameters
+        The parameter set: the envelope, the ``outage`` [s] and the ``gravity``
+        [m/s²] of the coordinated bank.
+    step : float
+        The time between two losses of GNSS [s] (default
+        :data:`derivations.flights.windows.STEP`).
+
+    Returns
+    -------
+    tuple of (Motion, list of Window)
+        The motion (:func:`derivations.flights.motion.motion`) and its windows,
+        judged against the envelope, not yet flown (``peak_ratio`` None).
+
+    Raises
+    ------
+    TooShort
+        No segment is as long as the outage (a :class:`TrackError`, one line with
+        the longest stretch [min]; the command line's exit 2).
+    """
     m = MO.motion(tr, g=p.gravity)
     wins = WI.windows(m, p, step)
     if not wins:
@@ -64,7 +91,42 @@ def prepare(tr: TRK.Track, p: Parameters, step: float = WI.STEP) -> tuple:
 
 def fly(source, p: Parameters, product: str | None = None, step: float = WI.STEP,
         name: str | None = None, kind: str = "", unit: ER.Unit | None = None) -> Flown:
-    """The flight ``source`` (a file or a ``traffic`` Flight) flown (see the module docstring)."""
+    """The flight ``source`` (a file or a ``traffic`` Flight) flown (see the module docstring).
+
+    Parameters
+    ----------
+    source : Track, str, os.PathLike or object
+        A :class:`Track` already read, a track file, or an object with a ``.data``
+        DataFrame (:func:`derivations.flights.tracks.read`).
+    p : Parameters
+        The parameter set (envelope, outage [s], δr [m], ...).
+    product : str or None
+        A product of ``products.yml`` to fly; None: the unit at its allocated
+        limits. Not used when ``unit`` is given.
+    step : float
+        The time between two losses of GNSS [s] (default
+        :data:`derivations.flights.windows.STEP`).
+    name : str or None
+        The track's name (for a file or a Flight; None: from the source).
+    kind : str
+        The sample's kind (for a file or a Flight; ``""``: from its folder, if any).
+    unit : Unit or None
+        The figures to fly; None: from ``product``.
+
+    Returns
+    -------
+    Flown
+        ``track``, ``motion``, ``windows`` (each with ``peak_ratio`` [1], ``at_s`` [s]
+        and ``parts`` [m]), ``unit`` and ``p``.
+
+    Raises
+    ------
+    TrackError
+        The source is not a track, or it is too short for one window
+        (:class:`TooShort`); one line, the command line's exit 2.
+    derivations.specification.products.ProductError
+        ``product`` is not in the products file (exit 2).
+    """
     tr = source if isinstance(source, TRK.Track) else TRK.read(source, name, kind)
     m, wins = prepare(tr, p, step)
     if unit is None:
@@ -74,11 +136,46 @@ def fly(source, p: Parameters, product: str | None = None, step: float = WI.STEP
 
 
 def window_json(w: WI.Window) -> dict:
+    """A flown window as the JSON output gives it.
+
+    Parameters
+    ----------
+    w : Window
+        A window flown by :func:`derivations.flights.error.fly` (``peak_ratio`` and
+        ``at_s`` set).
+
+    Returns
+    -------
+    dict
+        ``start_s``: the loss [s] since the track's first sample (to the ms);
+        ``inside``: bool; ``reasons``: list of str; ``peak_ratio``: the error's peak
+        over δr [1] (6 decimals); ``at_s``: its time after the loss [s] (to the ms).
+    """
     return {"start_s": round(w.start_s, 3), "inside": w.inside, "reasons": list(w.reasons),
             "peak_ratio": round(w.peak_ratio, 6), "at_s": round(w.at_s, 3)}
 
 
 def as_json(f: Flown) -> dict:
+    """One flight flown as the command line's JSON output (``fly TRACK --format json``).
+
+    Parameters
+    ----------
+    f : Flown
+        The flight flown (:func:`fly`).
+
+    Returns
+    -------
+    dict
+        ``track``: ``source``, ``name``, ``start`` (UTC, ISO), ``samples``,
+        ``duration_s`` [s], ``notes``; ``unit``: its name; ``outage_s`` [s];
+        ``step_s``: :data:`derivations.flights.windows.STEP` [s]; ``delta_r_m`` [m];
+        ``windows``: every window (:func:`window_json`); ``worst``: the window of
+        the largest error, with ``latitude`` and ``longitude`` [deg] at the loss and
+        ``deterministic_m``, ``random_m`` [m] at the peak; ``worst_inside``: the worst
+        window inside the envelope (None if none); ``inside_share``: the share of
+        windows inside [0, 1]; ``segments``: their count; ``flagged``: every flag
+        (``row``, ``t_s`` [s], ``reason``, ``detail``).
+    """
     w = f.worst
     wi = f.worst_inside()
     return {
@@ -104,6 +201,21 @@ def _pct(x: float) -> str:
 
 
 def markdown(f: Flown) -> str:
+    """One flight flown as the command line's Markdown output (``fly TRACK``).
+
+    Parameters
+    ----------
+    f : Flown
+        The flight flown (:func:`fly`).
+
+    Returns
+    -------
+    str
+        A title, the track and the unit, the share of windows inside the envelope,
+        the worst window and the worst inside (loss [s], error over δr, time after
+        the loss [s]), the flags per reason, the segments and the reader's notes, and
+        a table of the :data:`WORST_SHOWN` worst windows; ends with a newline.
+    """
     p = f.p
     worst = f.worst
     wi = f.worst_inside()
@@ -131,6 +243,19 @@ def markdown(f: Flown) -> str:
 
 
 def finite_check(f: Flown) -> None:
+    """Refuse a flight whose error is not a finite number at some window.
+
+    Parameters
+    ----------
+    f : Flown
+        The flight flown (:func:`fly`).
+
+    Raises
+    ------
+    ArithmeticError
+        A window's ``peak_ratio`` or ``at_s`` is not finite (one line naming the
+        window's loss [s]; the command line's exit 1).
+    """
     for w in f.windows:
         if not (math.isfinite(w.peak_ratio) and np.isfinite(w.at_s)):
             raise ArithmeticError(f"window at {w.start_s:.0f} s: the error is not finite")
@@ -141,7 +266,19 @@ def finite_check(f: Flown) -> None:
 # --------------------------------------------------------------------------
 
 def track_files(folder) -> list:
-    """The track files of a folder (and its subfolders), sorted by path."""
+    """The track files of a folder (and its subfolders), sorted by path.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The folder searched, recursively.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Every file whose name has a track suffix (:data:`tracks.SUFFIXES`, with or
+        without ``.gz``), sorted by path; empty for an empty or missing folder.
+    """
     from pathlib import Path
     out = []
     for path in sorted(Path(folder).rglob("*")):
@@ -172,7 +309,47 @@ def fly_folder(folder, p: Parameters, product: str | None = None, step: float = 
     process). On a Dask cluster: ``scheduler``, a ``distributed.Client`` or the
     address of a running scheduler (``tcp://host:8786``), one task per track.
     The same results however the tracks are shared out (tested, a ``LocalCluster``
-    among them)."""
+    among them).
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The folder of track files (:func:`track_files`).
+    p : Parameters
+        The parameter set.
+    product : str or None
+        A product of ``products.yml`` to fly; None: the unit at its allocated
+        limits. Not used when ``unit`` is given.
+    step : float
+        The time between two losses of GNSS [s] (default
+        :data:`derivations.flights.windows.STEP`).
+    workers : int or None
+        Local processes; None: every core (``os.cpu_count()``); 1: in this process.
+        Not used with ``scheduler``.
+    unit : Unit or None
+        The figures to fly; None: from ``product``.
+    scheduler : distributed.Client, str or None
+        A Dask client, or the address of a running scheduler; None: the local cores.
+
+    Returns
+    -------
+    dict
+        ``flights``: per file in path order, ``{"file": path, **as_json(...)}`` or
+        ``{"file": path, "refused": one line}`` (a :class:`TrackError`);
+        ``windows``: their total count; ``inside_share``: the share inside the
+        envelope [0, 1] (None without windows); ``worst``: the worst window of all,
+        with its ``file`` (None when no track is flown).
+
+    Raises
+    ------
+    TrackError
+        No track file in the folder (exit 2).
+    derivations.specification.products.ProductError
+        ``product`` is not in the products file (exit 2).
+    SchedulerError
+        No Dask scheduler answers at the address within :data:`CONNECT_TIMEOUT`
+        (exit 2).
+    """
     import os
     from concurrent.futures import ProcessPoolExecutor
 
@@ -241,6 +418,21 @@ def _on_cluster(scheduler, jobs: list) -> list:
 
 
 def folder_markdown(res: dict) -> str:
+    """A folder flown as the command line's Markdown output (``fly FOLDER``).
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`fly_folder`.
+
+    Returns
+    -------
+    str
+        A title (tracks and losses), the share of windows inside the envelope and the
+        worst window (file, loss [s], error over δr), and one table row per track
+        (its windows, share inside, worst error over δr, or why it was refused); ends
+        with a newline.
+    """
     n = len(res["flights"])
     lines = [f"# {n} track{'s' if n != 1 else ''}, {res['windows']} losses of GNSS", ""]
     if res["worst"]:

@@ -1,60 +1,22 @@
 """The motion of a recorded track: a regular grid, smoothed, and what it flies.
 
-A track (:class:`derivations.flights.tracks.Track`) is put on the grid
-t = k·:data:`DT` (the envelope's linear-model step,
-:data:`derivations.specification.envelope.DT`) and its motion derived:
+:func:`motion` puts a :class:`derivations.flights.tracks.Track` on the grid
+t = k·:data:`DT` (the envelope's linear-model step) and derives, per
+:class:`Segment` (a stretch without gaps or flagged samples), the ground speed,
+the ground track and its rate, the coordinated bank φ = atan(V·ω/g), the
+along-track acceleration and the vertical rate, smoothed by a Savitzky–Golay
+filter (window: :func:`smoothing_window`). A sample no aircraft flies is listed
+as a :class:`Flag` with its reason (never dropped silently) and splits the
+flight, as a gap longer than :data:`GAP_S` does. :func:`bank_effect` shows the
+bank for other windows of the filter.
 
-* the positions (latitude, longitude, altitude) interpolated linearly between
-  the samples (``scipy.interpolate.make_interp_spline``, k = 1), then smoothed by
-  a **Savitzky–Golay filter** (``scipy.signal.savgol_filter``: a least-squares
-  quadratic over :func:`smoothing_window`: :data:`SMOOTH_SAMPLES` of the track's
-  median sampling step, and at least :data:`SMOOTH_S` seconds, so that every fit
-  sees as many samples whatever the receiver's rate), whose first and second derivatives
-  are the ground velocity (north, east) and acceleration;
-* from them the track ψ = atan2(v_E, v_N) and the track rate
-  ω = (v_N·a_E − v_E·a_N)/|v|²; the ground speed V and the along-track
-  acceleration are the reported ground speed's, smoothed and differentiated by
-  the same filter (the positions' timing jitters by up to a second along the
-  track, which makes their acceleration noise of about 1 m/s² in cruise); the
-  coordinated bank φ = atan(V·ω/g) (the bank of a turn flown without slip at
-  that rate: ADS-B carries no attitude), and the vertical rate (the reported
-  one, smoothed the same way; the altitude's derivative where it is absent).
-  :func:`bank_effect` shows the bank for other windows of the filter.
+Conventions: SI, but positions in [deg]; times [s] since the track's first
+sample; the ground track [rad] from north, clockwise (towards east), unwrapped;
+a right turn has a positive track rate and bank. ADS-B carries no wind and no
+attitude: the ground velocity stands for the airspeed, the ground track for the
+heading.
 
-Why the positions for the track, not the reported track: in ``traffic``'s
-calibration samples the reported track disagrees with the positions by more
-than :data:`VELOCITY_TOL` over most of each flight (by 100° at the departure
-from Toulouse, where the positions climb out along runway 32), while the
-positions draw the flight as flown; ADS-B rounds the track to whole degrees
-and the speed to whole knots besides. The reported velocity is compared with
-the positions' and every disagreement is listed (``reported velocity``).
-
-Wind is not in ADS-B: the ground velocity stands for the airspeed, and the
-ground track for the heading (the linear model's heading rate and specific
-force are the ground track's).
-
-Gaps, and samples no aircraft flies
------------------------------------
-A step between used samples longer than :data:`GAP_S` splits the flight into
-segments; each segment is smoothed alone. A sample is **flagged** (listed with
-its reason, and not used: the flight is split there) when
-
-* a value is missing (``missing value``);
-* its position is not where the previous used sample's velocity could bring it
-  in the time between (``position jump``: more than :data:`JUMP_FACTOR` times
-  the distance flown at the larger ground speed, plus :data:`JUMP_SLACK_M`;
-  a spoofed or corrupted position);
-* it repeats the previous position while moving faster than
-  :data:`FROZEN_SPEED` (``frozen position``);
-* its ground speed is beyond :data:`MAX_SPEED` (``speed``);
-
-and a grid point is flagged (the segment split there) when its coordinated
-bank is beyond :data:`MAX_BANK_DEG` (``bank``) or its vertical rate beyond
-:data:`MAX_VERTICAL_RATE` (``vertical rate``: a corrupted altitude). A stretch where the reported
-ground velocity disagrees with the positions' by more than
-:data:`VELOCITY_TOL` is listed (``reported velocity``: a spoofed or stale
-velocity) but not cut, since the motion is the positions'. Nothing is dropped
-without its reason.
+The method in detail: docs/modules/flights_motion.md.
 """
 from __future__ import annotations
 
@@ -118,12 +80,12 @@ class Segment:
 
     t: np.ndarray                # [s] since the track's first sample, step DT
     latitude: np.ndarray         # [deg]
-    longitude: np.ndarray        # [deg]
+    longitude: np.ndarray        # [deg], unwrapped (may leave [-180, 180])
     altitude: np.ndarray         # [m]
     speed: np.ndarray            # ground speed [m/s]
-    heading: np.ndarray          # ground track [rad], unwrapped
-    rate: np.ndarray             # track rate [rad/s]
-    bank: np.ndarray             # coordinated bank [rad]
+    heading: np.ndarray          # ground track [rad] from north, clockwise, unwrapped
+    rate: np.ndarray             # track rate [rad/s] (right turn > 0)
+    bank: np.ndarray             # coordinated bank [rad] (right turn > 0)
     accel: np.ndarray            # along-track acceleration [m/s²]
     vertical_rate: np.ndarray    # [m/s]
     reported_miss: np.ndarray = None  # |reported ground velocity − the positions'| [m/s]
@@ -135,6 +97,9 @@ class Segment:
 
 @dataclass
 class Motion:
+    """The motion of a track: its segments on the grid, the flags, the filter's window
+    [s] and the g [m/s²] of the coordinated bank (:func:`motion`)."""
+
     track: Track
     segments: list
     flags: list = field(default_factory=list)
@@ -272,9 +237,10 @@ def _segment(tr: Track, run: np.ndarray, dt: float, window_s: float, g: float):
 
 
 def _grid_flags(seg: Segment) -> tuple[np.ndarray, list]:
-    """Grid points whose bank is beyond :data:`MAX_BANK_DEG` (a mask of them, and their
-    flags: the segment is split there), and the runs where the reported ground
-    velocity disagrees with the positions' (flags only: the motion is the positions')."""
+    """Grid points whose bank is beyond :data:`MAX_BANK_DEG` or whose vertical rate is
+    beyond :data:`MAX_VERTICAL_RATE` (a mask of them, and their flags: the segment is
+    split there), and the runs where the reported ground velocity disagrees with the
+    positions' (flags only: the motion is the positions')."""
     miss = seg.reported_miss
     bad_v = miss > VELOCITY_TOL
     bad_b = np.abs(np.degrees(seg.bank)) > MAX_BANK_DEG
@@ -317,15 +283,62 @@ def _cut(seg: Segment, keep: np.ndarray) -> list:
 
 
 def smoothing_window(tr: Track) -> float:
-    """The Savitzky–Golay window of a track [s]: :data:`SMOOTH_SAMPLES` median sampling
-    steps, at least :data:`SMOOTH_S`."""
+    """The Savitzky–Golay window of a track: :data:`SMOOTH_SAMPLES` median sampling
+    steps, at least :data:`SMOOTH_S`.
+
+    So that every quadratic fit sees about as many samples whatever the receiver's
+    rate.
+
+    Parameters
+    ----------
+    tr : Track
+        The track; its sample times ``tr.t`` [s] give the median sampling step.
+
+    Returns
+    -------
+    float
+        The filter's window [s]: max(:data:`SMOOTH_S`, :data:`SMOOTH_SAMPLES` × the
+        median step between samples); :data:`SMOOTH_S` for a track of one sample.
+    """
     steps = np.diff(tr.t)
     return max(SMOOTH_S, SMOOTH_SAMPLES * float(np.median(steps))) if steps.size else SMOOTH_S
 
 
 def motion(tr: Track, dt: float = DT, smooth_s: float | None = None, g: float = G) -> Motion:
-    """The motion of a track on the grid (see the module docstring); ``smooth_s``: the
-    filter's window [s] (default :func:`smoothing_window`)."""
+    """The motion of a track on the grid, smoothed, its unflyable samples flagged.
+
+    The samples are screened (missing value, speed, position jump, frozen position),
+    the used ones split at gaps longer than :data:`GAP_S`, each run interpolated on
+    the grid and smoothed, and the grid points of a bank beyond :data:`MAX_BANK_DEG`
+    or a vertical rate beyond :data:`MAX_VERTICAL_RATE` cut out (the method:
+    docs/modules/flights_motion.md).
+
+    Parameters
+    ----------
+    tr : Track
+        The track (SI: times [s], positions [deg], altitude [m], ground speed [m/s],
+        track [rad], vertical rate [m/s]).
+    dt : float
+        The grid step [s]; default :data:`DT`, the envelope's linear-model step
+        (the windows and the error model assume it).
+    smooth_s : float or None
+        The Savitzky–Golay window [s]; None: :func:`smoothing_window` of the track.
+        A window of at most 3 grid points (``round(smooth_s / dt)`` made odd) is
+        no smoothing: finite differences.
+    g : float
+        The gravity of the coordinated bank φ = atan(V·ω/g) [m/s²]; default
+        :data:`G` (:func:`derivations.flights.fly.prepare` passes the parameter
+        file's).
+
+    Returns
+    -------
+    Motion
+        ``track`` (``tr``); ``segments``: the :class:`Segment` list, in time order,
+        each on t = k·``dt`` [s] since the track's first sample, lasting at least
+        :data:`MIN_SEGMENT_S` and the window (shorter stretches are not kept);
+        ``flags``: every :class:`Flag` (a file row, or a grid time [s]) sorted by
+        time; ``smooth_s``: the window used [s]; ``g`` [m/s²].
+    """
     if smooth_s is None:
         smooth_s = smoothing_window(tr)
     use, flags, restarts = _screen(tr)
@@ -342,9 +355,30 @@ def motion(tr: Track, dt: float = DT, smooth_s: float | None = None, g: float = 
 
 
 def bank_effect(tr: Track, windows_s=(0.0, 10.0, 30.0, 60.0), dt: float = DT, g: float = G) -> dict:
-    """``{window [s]: (t, bank [rad])}`` over the whole track for several smoothing
-    windows (0: no smoothing), NaN between segments: what the filter does to the
-    derived bank."""
+    """The coordinated bank over the whole track for several smoothing windows: what
+    the filter does to the derived bank.
+
+    Parameters
+    ----------
+    tr : Track
+        The track.
+    windows_s : sequence of float
+        The Savitzky–Golay windows [s] to compare; 0: no smoothing (finite
+        differences).
+    dt : float
+        The grid step [s] (default :data:`DT`).
+    g : float
+        The gravity of the coordinated bank [m/s²] (default :data:`G`).
+
+    Returns
+    -------
+    dict
+        ``{window [s]: (t, bank)}``: the grid times [s] since the track's first
+        sample and the coordinated bank [rad] (right turn > 0) of every segment of
+        :func:`motion` with that window, one NaN point half a step after each
+        segment's end (a break in a plotted line); two empty arrays when no segment
+        is kept.
+    """
     out = {}
     for w in windows_s:
         m = motion(tr, dt, max(w, 1e-9), g)

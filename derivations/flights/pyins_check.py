@@ -32,10 +32,12 @@ DT = 0.5
 
 @dataclass(frozen=True)
 class StrapdownWindow:
-    start_s: float
+    """One window's peak error over δr in the linear model and in pyins."""
+
+    start_s: float            # the loss, seconds since the track's first sample
     linear: float             # the linear model's peak / δr
     strapdown: float          # pyins' peak / δr (all components at once, with k·σ)
-    at_s: float
+    at_s: float               # the strapdown peak's time after the loss [s]
 
     @property
     def agreement(self) -> float:
@@ -44,7 +46,30 @@ class StrapdownWindow:
 
 
 def trajectory(seg, a: int, n: int, dt: float = DT):
-    """The window's motion as a pyins trajectory (level, at its mean altitude)."""
+    """The window's motion as a pyins trajectory (level, at its mean altitude).
+
+    Parameters
+    ----------
+    seg : Segment
+        The segment (or any object with the arrays ``speed`` [m/s], ``heading`` and
+        ``bank`` [rad], ``altitude`` [m], ``latitude``, ``longitude`` [deg]) on the
+        motion's grid (:data:`derivations.flights.motion.DT`).
+    a : int
+        The grid index of the loss.
+    n : int
+        The window's grid points (:func:`derivations.flights.windows.samples_per_window`).
+    dt : float
+        The simulation's step [s] (default :data:`DT`); speed, track and bank are
+        interpolated linearly on it.
+
+    Returns
+    -------
+    derivations.simulation.trajectories.Trajectory
+        ``time`` [s] from the loss, step ``dt``; ``lla``: latitude, longitude [deg]
+        integrated from the position at the loss, altitude the window's mean [m];
+        ``rph``: roll = the coordinated bank, pitch 0, heading = the ground track
+        [deg]; ``velocity_n``: north, east, down [m/s] (down 0).
+    """
     from ..simulation import trajectories as tr
     t_grid = np.arange(n) * GRID_DT
     time = np.arange(0.0, t_grid[-1] + 1e-9, dt)
@@ -62,7 +87,28 @@ def trajectory(seg, a: int, n: int, dt: float = DT):
 
 
 def check(seg, w: Window, p: Parameters, unit: Unit) -> StrapdownWindow:
-    """One window in pyins (cached on disk by the window's motion and the unit)."""
+    """One window in pyins (cached on disk by the window's motion and the unit).
+
+    Parameters
+    ----------
+    seg : Segment
+        The segment the window lies in.
+    w : Window
+        The window, flown by :func:`derivations.flights.error.fly` (its
+        ``peak_ratio`` is the linear model's).
+    p : Parameters
+        The parameter set (``outage`` [s], ``delta_r`` [m], the random reading).
+    unit : Unit
+        The figures flown: the same as the linear model's, for a comparison.
+
+    Returns
+    -------
+    StrapdownWindow
+        ``start_s``: the loss [s] since the track's first sample; ``linear``: the
+        linear model's peak over δr [1]; ``strapdown``: pyins' peak (every component
+        at once, with the worst signs, plus k·σ) over δr [1]; ``at_s``: its time
+        after the loss [s].
+    """
     n = samples_per_window(p)
     sl = slice(w.index, w.index + n)
     motion = (tuple(np.round(seg.speed[sl], 9)), tuple(np.round(seg.heading[sl], 12)),

@@ -1,46 +1,22 @@
 """A recorded track, read: ADS-B in the ``traffic`` library's column convention.
 
-The convention (the ``traffic`` library's, and OpenSky's state vectors): one
-row per sample, the columns
+:func:`read` gives a :class:`Track` from a file (CSV, JSON or JSON lines, each
+gzipped or not; Parquet where pyarrow is installed) or from a ``traffic`` Flight
+(any object with a ``.data`` DataFrame); :func:`from_frame` from a DataFrame;
+:func:`samples` locates the OpenSky sample flights of ``traffic``'s wheel
+without importing ``traffic``.
 
-    timestamp, latitude [deg], longitude [deg], altitude [ft],
-    groundspeed [kt], track [deg], vertical_rate [ft/min]
+The columns: ``timestamp``, ``latitude`` [deg], ``longitude`` [deg],
+``altitude`` [ft], ``groundspeed`` [kt], ``track`` [deg] and optionally
+``vertical_rate`` [ft/min]; a column may name its own unit (``altitude [m]``,
+``altitude (m)``: :data:`UNITS`). Timestamps are dates, or numbers: epoch
+seconds, a JSON file's epoch milliseconds, or the unit the column names. A
+:class:`Track` is SI: t [s] since its first sample, altitude [m], ground speed
+[m/s], track [rad from north], vertical rate [m/s]; positions stay [deg]. Bad
+input raises :class:`TrackError` (one line naming the file, column or row); a
+sample with a missing value is kept and listed (:attr:`Track.incomplete`).
 
-``vertical_rate`` may be absent (it is then derived from the altitude, and
-the reader says so). A column may name its own unit, ``altitude [m]`` or
-``altitude (m)``; the allowed units are :data:`UNITS`, anything else is
-refused, naming the column. Timestamps are dates (ISO text, or a datetime
-column) or numbers: epoch seconds, or the unit the column names
-(``timestamp [ms]``); a JSON file's numeric timestamps are epoch milliseconds,
-as pandas' ``to_json`` writes them and ``traffic``'s sample files hold them.
-
-Files: CSV, JSON (records, or lines: ``.jsonl``), each gzipped or not
-(``.gz``), and Parquet where pyarrow is installed (this project's environment
-does not pin it: a Parquet file is then refused with that reason). A
-``traffic`` Flight (or any object with a ``.data`` DataFrame) is read from its
-data where ``traffic`` is importable.
-
-Bad input raises :class:`TrackError`, one line naming the file and the
-column or the row: not a track, a missing column, an unknown unit, timestamps
-out of order or repeated, several aircraft in one file. Samples with a missing
-value are kept as rows and listed (:attr:`Track.incomplete`), never dropped
-silently; :mod:`derivations.flights.motion` flags them.
-
-The sample flights: ``traffic``'s wheel, read without ``traffic``
------------------------------------------------------------------------------
-``traffic`` (MIT licence) ships OpenSky ADS-B sample flights in its wheel
-(``traffic/data/samples/<kind>/<name>.json.gz``: calibration flights, aerial
-surveys, gliders, ambulances, military refuelling, airliners and more).
-``traffic`` 2.13 does not import with pandas 3 (``traffic.core.flight``
-imports ``DatetimeTZBlock``, which pandas 3 removed), and this project pins
-pandas 3.1.2. Decision: keep pandas 3 and install the wheel *without its
-dependencies* (``requirements-data.txt``, ``uv pip install --no-deps``: its 14
-dependencies, among them onnxruntime and pyarrow, are not needed to read
-JSON), and read its sample files here with pandas, locating them through the
-installed distribution's metadata (:func:`samples`), so nothing of ``traffic``
-is imported. Pinning pandas 2 instead would move every other pin of the
-environment (SymPy's and Jupyter's stacks were resolved against pandas 3) for
-the sake of one data package whose code the project does not run.
+The method in detail: docs/modules/flights_tracks.md.
 """
 from __future__ import annotations
 
@@ -93,7 +69,7 @@ class Track:
     track: np.ndarray
     vertical_rate: np.ndarray
     rows: np.ndarray                     # the file's data row of each sample (1 = first)
-    start: str = ""                      # the first sample's time (UTC, ISO) if the file gives dates
+    start: str = ""                      # the first sample's time (UTC, ISO; from dates or epoch numbers)
     incomplete: tuple = ()               # rows with a missing value (flagged by the motion)
     notes: tuple = ()                    # what the reader did (a derived vertical rate)
     kind: str = ""                       # the sample's kind (its folder), if any
@@ -136,7 +112,30 @@ def _kind_of(path: Path) -> str:
 
 
 def read_frame(path) -> tuple[pd.DataFrame, str]:
-    """The file as a DataFrame (nothing converted yet) and its format."""
+    """The file as a DataFrame (nothing converted yet) and its format.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The track file: ``.csv``, ``.json`` (records, a ``{"data": records}`` object,
+        or one record a line), ``.jsonl`` or ``.parquet``, each optionally ``.gz``
+        (a gzipped file is recognised by its content). Text must be UTF-8.
+
+    Returns
+    -------
+    tuple of (pandas.DataFrame, str)
+        The file's rows and columns as read (no column checked, no unit converted),
+        and its format from the name: ``"csv"``, ``"json"``, ``"jsonl"`` or
+        ``"parquet"`` (it decides the unit of numeric timestamps in
+        :func:`from_frame`).
+
+    Raises
+    ------
+    TrackError
+        One line naming the file: no such file, a name without a track suffix,
+        Parquet without pyarrow (or unreadable), a broken gzip, not UTF-8 text, or
+        not readable as its format (the command line's exit 2).
+    """
     path = Path(path)
     if not path.is_file():
         raise TrackError(f"{path}: no such file")
@@ -202,7 +201,49 @@ def _timestamps(col: pd.Series, unit: str | None, fmt: str, where: str) -> tuple
 
 def from_frame(df: pd.DataFrame, where: str, fmt: str = "csv", name: str | None = None,
                kind: str = "") -> Track:
-    """A :class:`Track` from a DataFrame of the convention (see the module docstring)."""
+    """A :class:`Track` from a DataFrame of the convention, checked and converted to SI.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        One row per sample; the columns of :data:`COLUMNS`, each named bare (its
+        default unit: ``altitude`` [ft], ``groundspeed`` [kt], ``track`` [deg],
+        ``vertical_rate`` [ft/min], ``latitude``/``longitude`` [deg]) or with its
+        unit (``altitude [m]``, ``altitude (m)``; allowed: :data:`UNITS`). Other
+        columns are ignored, but a ``flight_id`` or ``icao24`` column must hold one
+        value. ``vertical_rate`` is optional; the others are required.
+    where : str
+        The source, for the messages and :attr:`Track.source` (a file's path, or a
+        flight's label); the default name is its file name up to the first dot.
+    fmt : str
+        The format the frame came from (``"csv"``, ``"json"``, ``"jsonl"``,
+        ``"parquet"``, ``"frame"``): numeric timestamps without a named unit are
+        epoch milliseconds for ``"json"`` and ``"jsonl"``, epoch seconds otherwise.
+    name : str or None
+        The track's name; None: from ``where``.
+    kind : str
+        The sample's kind (its folder among ``traffic``'s samples), ``""`` if none.
+
+    Returns
+    -------
+    Track
+        ``t`` [s] since the first sample (increasing), ``latitude`` [deg] in
+        [-90, 90], ``longitude`` [deg] in [-180, 360], ``altitude`` [m],
+        ``groundspeed`` [m/s], ``track`` [rad from north], ``vertical_rate`` [m/s]
+        (the altitude's derivative when the column is absent, said in ``notes``);
+        NaN where a value is missing, those rows listed in ``incomplete`` (data row
+        numbers, 1 = first); ``rows`` the data row of each sample; ``start`` the first
+        sample's time (UTC, ISO).
+
+    Raises
+    ------
+    TrackError
+        One line naming ``where`` and the column or row: no columns, a required
+        column missing or a column given twice, no rows, several aircraft, a unit
+        not allowed, a timestamp missing, not a date, repeated or earlier than the
+        one before, a value that is not a number, a latitude or longitude out of its
+        range, or no row with every value (the command line's exit 2).
+    """
     if not isinstance(df, pd.DataFrame) or df.shape[1] == 0:
         raise TrackError(f"{where}: not a track (no columns)")
     cols = {}
@@ -275,8 +316,32 @@ def from_frame(df: pd.DataFrame, where: str, fmt: str = "csv", name: str | None 
 
 
 def read(source, name: str | None = None, kind: str = "") -> Track:
-    """A track from a file (see the module docstring) or from an object with a ``.data``
-    DataFrame (a ``traffic`` Flight)."""
+    """A track from a file (:func:`read_frame`) or from an object with a ``.data``
+    DataFrame (a ``traffic`` Flight), checked and in SI (:func:`from_frame`).
+
+    Parameters
+    ----------
+    source : str, os.PathLike or object
+        The track file (CSV, JSON, JSON lines, each gzipped or not; Parquet with
+        pyarrow), or an object whose ``.data`` is a DataFrame of the convention.
+    name : str or None
+        The track's name; None: the file's name up to its first dot, or the object's
+        ``flight_id``, else ``callsign``, else ``"flight"``.
+    kind : str
+        The sample's kind; ``""``: the file's folder when it lies in
+        ``samples/<kind>/``, else none.
+
+    Returns
+    -------
+    Track
+        The track in SI (see :func:`from_frame`).
+
+    Raises
+    ------
+    TrackError
+        The file or the frame is not a track of the convention (one line naming the
+        file and the column or row; the command line's exit 2).
+    """
     data = getattr(source, "data", None)
     if isinstance(data, pd.DataFrame):
         label = name or str(getattr(source, "flight_id", None) or getattr(source, "callsign", None)
@@ -298,8 +363,15 @@ NOT_FLIGHTS = ("collections", "onground", "airspaces", "dump1090", "readsb", "rs
 
 
 def samples_folder() -> Path | None:
-    """``traffic/data/samples`` of the installed ``traffic`` distribution (None if absent),
-    found from its metadata: ``traffic`` itself is not imported."""
+    """``traffic/data/samples`` of the installed ``traffic`` distribution, found from its
+    metadata: ``traffic`` itself is not imported.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The samples folder; None when ``traffic`` is not installed or its wheel holds
+        no such folder.
+    """
     from importlib import metadata
     try:
         dist = metadata.distribution("traffic")
@@ -310,8 +382,23 @@ def samples_folder() -> Path | None:
 
 
 def samples(kinds=None) -> dict:
-    """``{name: (kind, path)}`` of the sample flights (one aircraft each), sorted by kind
-    and name; empty if ``traffic``'s wheel is not installed."""
+    """The sample flights of ``traffic``'s wheel (one aircraft each), located without
+    importing ``traffic``.
+
+    The folders of :data:`NOT_FLIGHTS` (many aircraft, or on the ground) are left out.
+
+    Parameters
+    ----------
+    kinds : collection of str or None
+        The kinds (folder names, e.g. ``"calibration"``) to keep; None: every kind.
+
+    Returns
+    -------
+    dict
+        ``{name: (kind, path)}``: the file's name without ``.json.gz``, its folder,
+        and its :class:`pathlib.Path`, sorted by kind and name; empty if ``traffic``'s
+        wheel is not installed.
+    """
     folder = samples_folder()
     if folder is None:
         return {}

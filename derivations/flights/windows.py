@@ -50,7 +50,9 @@ CLIMB_MAX = 500 * 0.3048 / 60
 
 @dataclass
 class Turn:
-    start_s: float            # after the loss
+    """A turn of a window: a run of bank beyond :data:`TURN_BANK_DEG` (:func:`turns`)."""
+
+    start_s: float            # after the loss [s]
     end_s: float
     angle_deg: float          # signed heading change (right > 0)
     bank_deg: float           # its largest |bank|
@@ -78,6 +80,18 @@ class Window:
 
 
 def samples_per_window(p: Parameters) -> int:
+    """The grid points of one window: the outage on the grid, both ends included.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set; its ``outage`` [s].
+
+    Returns
+    -------
+    int
+        The outage's grid points plus one: round(outage / :data:`DT`) + 1.
+    """
     return int(round(p.outage / DT)) + 1
 
 
@@ -90,7 +104,31 @@ def _runs(mask: np.ndarray):
 
 
 def turns(seg: Segment, a: int, b: int) -> list:
-    """The turns of the grid points a..b of a segment (see the module docstring)."""
+    """The turns of the grid points a..b of a segment (see the module docstring).
+
+    A turn is a run of bank beyond :data:`TURN_BANK_DEG` in one direction (runs less
+    than :data:`MERGE_S` apart are one turn) whose heading change reaches
+    :data:`TURN_MIN_DEG`.
+
+    Parameters
+    ----------
+    seg : Segment
+        The segment of the motion (bank and ground track [rad], on the grid
+        :data:`DT`).
+    a : int
+        The first grid index (the loss of GNSS), 0 <= a.
+    b : int
+        The last grid index, included (a <= b < len(seg.t)).
+
+    Returns
+    -------
+    list of Turn
+        Sorted by start: ``start_s`` and ``end_s`` [s] after grid point ``a`` (the
+        first and last grid points of the run beyond :data:`TURN_BANK_DEG`),
+        ``angle_deg`` the signed heading change [deg] (right > 0) from the grid point
+        before the run to the one after it (within a..b), ``bank_deg`` its largest
+        absolute bank [deg].
+    """
     bank = np.degrees(seg.bank[a:b + 1])
     hd = np.degrees(seg.heading[a:b + 1])
     out = []
@@ -112,7 +150,23 @@ def turns(seg: Segment, a: int, b: int) -> list:
 def speed_changes(V: np.ndarray, dv_min: float = DV_MIN) -> list:
     """The signed speed changes [m/s] of a speed series: its monotone legs between
     reversals of at least ``dv_min`` (a hysteresis: a change smaller than ``dv_min``
-    back from the running extreme is not a reversal), those of at least ``dv_min``."""
+    back from the running extreme is not a reversal), those of at least ``dv_min``.
+
+    Parameters
+    ----------
+    V : numpy.ndarray
+        The ground speed [m/s], in time order (at least one value).
+    dv_min : float
+        The least speed change and the least reversal [m/s] (default
+        :data:`DV_MIN`).
+
+    Returns
+    -------
+    list of float
+        The speed changes in time order [m/s], increase > 0, each of magnitude at
+        least ``dv_min``; empty when the speed stays within ``dv_min`` of its
+        extremes.
+    """
     legs, start, ext, direction = [], float(V[0]), float(V[0]), 0
     for v in map(float, V[1:]):
         if direction >= 0 and v > ext:
@@ -129,8 +183,33 @@ def speed_changes(V: np.ndarray, dv_min: float = DV_MIN) -> list:
 
 
 def judge(seg: Segment, a: int, p: Parameters) -> tuple[bool, list, dict]:
-    """Is the window of the loss at grid index ``a`` inside the envelope? ``(inside,
-    reasons, facts)``."""
+    """Is the window of the loss at grid index ``a`` inside the envelope?
+
+    The limits and their reasons: the module docstring.
+
+    Parameters
+    ----------
+    seg : Segment
+        The segment of the motion the window lies in.
+    a : int
+        The grid index of the loss in the segment; the window is the
+        :func:`samples_per_window` grid points from it, which must lie in the
+        segment (a shorter slice is judged as it is).
+    p : Parameters
+        The envelope: ``speed_min`` and ``speed`` [m/s], ``bank`` [rad], ``turns``,
+        ``turn_angle`` [rad], ``reversals``, ``delta_v`` [m/s], ``speed_changes``,
+        ``delta_v_sign``, the aided turn (:func:`derivations.specification.envelope.loss_turn`),
+        and the ``outage`` [s].
+
+    Returns
+    -------
+    tuple of (bool, list of str, dict)
+        ``inside`` (no limit passed); ``reasons``, one text per passed limit,
+        ``"<limit>: <the window's value> ..."`` (:func:`reason_kind` reads the
+        limit); ``facts``: ``turns`` (list of :class:`Turn`), ``speed`` (min, max)
+        ground speed [m/s], ``bank_deg`` the largest absolute bank [deg], ``climb``
+        the largest absolute vertical rate [m/s], ``speed_changes`` their count.
+    """
     n = samples_per_window(p)
     b = a + n - 1
     V = seg.speed[a:b + 1]
@@ -179,7 +258,32 @@ def judge(seg: Segment, a: int, p: Parameters) -> tuple[bool, list, dict]:
 
 
 def windows(m: Motion, p: Parameters, step: float = STEP) -> list:
-    """Every window of the motion, judged (the error model fills ``peak_ratio``)."""
+    """Every window of the motion, judged (the error model fills ``peak_ratio``).
+
+    GNSS is lost every ``step`` seconds of each segment; a window is every loss whose
+    outage ends within its segment.
+
+    Parameters
+    ----------
+    m : Motion
+        The motion of the track (:func:`derivations.flights.motion.motion`, on the
+        grid :data:`DT`).
+    p : Parameters
+        The envelope and the outage [s] (see :func:`judge`).
+    step : float
+        The time between two losses [s], rounded to a whole number of grid steps,
+        at least one (default :data:`STEP`).
+
+    Returns
+    -------
+    list of Window
+        In segment order, then in time: ``segment`` and ``index`` (grid index of the
+        loss), ``start_s`` [s] since the track's first sample, ``inside`` and
+        ``reasons`` (:func:`judge`), ``latitude`` and ``longitude`` at the loss
+        [deg], the facts of :func:`judge`; ``peak_ratio``, ``at_s`` and ``parts``
+        unset (None, None, {}) until :func:`derivations.flights.error.fly`. Empty
+        when no segment is as long as the outage.
+    """
     n = samples_per_window(p)
     every = max(1, int(round(step / DT)))
     out = []
@@ -193,5 +297,17 @@ def windows(m: Motion, p: Parameters, step: float = STEP) -> list:
 
 
 def reason_kind(reason: str) -> str:
-    """The limit a reason names (its text before the colon)."""
+    """The limit a reason names (its text before the colon).
+
+    Parameters
+    ----------
+    reason : str
+        A reason of :func:`judge`, e.g. ``"bank: 34° beyond 30°"``.
+
+    Returns
+    -------
+    str
+        The limit, e.g. ``"bank"`` (a key of
+        :data:`derivations.flights.corpus.FIELDS`).
+    """
     return reason.split(":", 1)[0]

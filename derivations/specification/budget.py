@@ -1,80 +1,23 @@
-"""The unit's joint budget: every error at once, within δr, in one reading.
+"""The unit's joint budget in the bound statistic: every error at once, within δr.
 
-The system requirement is one sentence: the horizontal position error stays
-within δr at every time of the outage, on every flight of the envelope, for
-the whole unit with every error present — the six deterministic errors at
-their limits with the worst signs, the four random ones at the probability
-reading. Each single-error bound (:func:`derivations.specification.spec.bound`)
-spends all of δr on one error alone; this module finds the limits that hold
-*together*.
+The limits that hold *together* (each single-error bound, :func:`spec.bound`, spends all of
+δr alone): :func:`allocate` (a :class:`JointAllocation`: the fraction xᵢ of each deterministic
+row's single-error bound, z of each random row's), :func:`bounds` (the allocated limits),
+:func:`conservative` and :func:`conservative_bounds` (the triangle inequality's), the
+trade-off (:func:`tradeoff`, :func:`plot_tradeoff`), the tables (:func:`table`,
+:func:`signable_table`), the CLI JSON (:func:`json_section`, :func:`json_extra`,
+:func:`initial_json`); below them the exact worst direction (:func:`support`) and the
+constraint terms of a flight (:func:`terms`, :func:`terms_of`, :func:`envelope_terms`).
 
-The constraint is linear in the limits
---------------------------------------
-Row i at the limit bᵢ = xᵢ·specᵢ (a fraction xᵢ of its single-error bound) gives,
-with every axis at ±bᵢ, the position error Σₐ sₐ·bᵢ·Eₐ(f, t) on flight f at time
-t (the envelope's linear model, per unit error, :func:`envelope.response`;
-sₐ = ±1 per axis). The worst signs of all 27 axes together, for one flight and
-time, give the largest |Σ sₐ cₐ| over sign patterns, which equals the largest
-projection max over unit vectors u of Σₐ |cₐ·u| (the support function of the
-sum of ± vectors). The random errors, independent of the deterministic ones,
-add k·σ(t) to the radius at the reading's probability (|d + n| ≤ |d| + |n|).
-So, with Êₐ = Eₐ/Pᵢ normalised by the row's own peak Pᵢ (at xᵢ = 1 each row
-alone reaches (1 − m)·δr), the unit's constraint is
+Key facts: the bound statistic. The deterministic rows (:data:`KEYS`: the six sensor rows,
+then the two errors left at the loss) are limits "maximum, each axis, either sign", taken at
+their worst signs; the four random rows (:data:`RANDOM_KEYS`) are 1σ per axis, read at k·σ of
+``random.probability_reading``; all of them together stay within (1 − margin)·δr at every
+time of every flight of the envelope (the margin covers the total). The reserve is not spent
+here (the bound statistic's maxima hold over the declared conditions). Values SI (m, s, rad,
+m/s, m/s²); a reading h is "outage" or "worst". Nothing here prints.
 
-    Σᵢ xᵢ·wᵢ(f, t, u) + z·r(t) ≤ 1   for every flight f, time t, direction u,
-
-wᵢ(f, t, u) = Σ_{a ∈ i} |Êₐ(f, t)·u|, with the four random rows at the common
-fraction z of their single bounds (k·σ(t) = z·δr·ρ(t)) and r(t) = ρ(t)/(1 − m).
-The margin m covers the total, as it does each single-error bound.
-
-The errors left at the loss are rows too
-----------------------------------------
-Besides the six sensor rows (24 axes), the outage starts from the state the aided
-filter leaves: ``initial.heading`` (one axis, rad) and ``initial.velocity`` (the
-N1 and E1 axes, m/s), their per-unit responses along every flight from
-:mod:`derivations.specification.initial_errors` (derived with SymPy there), their
-single-error bounds from the same envelope search (:func:`initial_errors.envelope_bounds`).
-The heading row flies the model with the Earth and transport rates
-(``initial_errors.EARTH``): the book's one-channel model gives a heading error
-nothing in straight flight and is 18 % under to 10 % over pyins within the
-outage, the Earth-rate model follows pyins within the margin. Their allocated
-values are requirements on the aided solution (KEYS order: the six, then these two).
-
-Solved by a real optimiser
---------------------------
-The constraints are infinitely many (every direction, every time, every flight
-of a continuous envelope); :func:`allocate` solves the linear programme with
-:func:`scipy.optimize.linprog` (HiGHS) by **cutting planes**: solve on the cuts
-found so far, ask the exact oracle (:func:`support`: the worst direction and
-signs at every time of every enumerated flight, by the arcs of the sign
-pattern, no grid) for the most violated (f, t, u), add its cut, repeat until no
-cut is violated; then the governing joint flight is refined over its turn
-angles and start time (:func:`envelope.refine_flight`, as the single-error bounds
-are), and with it the next largest of the enumerated flights
-(:data:`REFINE_FLIGHTS` in all: one second on the grid can be first between its grid
-points), evaluated again at the fine time step, and the allocation scaled to
-cover the largest peak found. Two shapes:
-
-* ``equal`` — the largest uniform scale λ of the single-error bounds' shape:
-  every figure, deterministic and random, at the same fraction λ of what it
-  could have alone (xᵢ = z = λ). The split between the deterministic and the
-  random part follows from it; it is not a number of the parameter file.
-* ``weighted`` — the parameter file's ``allocation.weights`` are the relative
-  cost cᵢ of tightening each figure (and ``random`` for the random rows):
-  the optimiser maximises Σ cᵢ·xᵢ + c_r·z, each figure at least its
-  conservative value, and so chooses the shape and the split.
-
-The **conservative** alternative is kept beside it: the triangle inequality
-across flights and times, Σᵢ xᵢ + z·max r ≤ 1 for the same shape, which holds on
-every flight whatever the search found (:func:`conservative`).
-
-Readings. In the ``outage`` reading (the default) every row, deterministic and
-random, is taken within [0, t_out]. In the paper's ``worst`` reading the
-manoeuvre rows are taken up to their Schuler peak after the manoeuvres, the
-drift and the random errors held at their values at t_out (the paper's own
-mixture; kept for the comparison with the paper).
-
-Nothing here prints.
+The method in detail: docs/modules/specification_budget.md.
 """
 from __future__ import annotations
 
@@ -173,15 +116,27 @@ def _best_arc(V: np.ndarray):
 def support(C: np.ndarray):
     """max over unit u of Σₐ |Cₐ(t)·u|, exactly, at every time.
 
-    ``C``: (n, T, 2) vectors. On the half circle of directions (u and −u give
-    the same sum) the sign pattern sₐ = sign(Cₐ·u) changes only where u crosses
-    the normal of some Cₐ, once per axis: n arcs. On each arc the sum is v·u
-    with v = Σₐ sₐ Cₐ, and the largest |Σ ± Cₐ| over all 2ⁿ sign patterns is
-    reached by the pattern of the arc that contains its own direction (flipping
-    any sign of it would lengthen it otherwise), so the maximum is the largest
-    |v| over the arcs. Walking the arcs in order flips one axis at a time, so
-    the n vectors v are one cumulative sum. Returns
-    ``(value (T,), u (T, 2), signs (n, T))``.
+    On the half circle of directions (u and −u give the same sum) the sign pattern
+    sₐ = sign(Cₐ·u) changes only where u crosses the normal of some Cₐ, once per
+    axis: n arcs. On each arc the sum is v·u with v = Σₐ sₐ Cₐ, and the largest
+    |Σ ± Cₐ| over all 2ⁿ sign patterns is reached by the pattern of the arc that
+    contains its own direction (flipping any sign of it would lengthen it
+    otherwise), so the maximum is the largest |v| over the arcs. Walking the arcs
+    in order flips one axis at a time, so the n vectors v are one cumulative sum
+    (one compiled pass, :func:`_arc_sums`).
+
+    Parameters
+    ----------
+    C : np.ndarray
+        (n, T, 2) vectors: n axes at T times, their horizontal (N1, E1) components of the
+        level frame, in any one unit (per-unit responses [m per SI unit], normalised ones [1]).
+
+    Returns
+    -------
+    tuple
+        ``(value, u, signs)``: ``value`` (T,) the largest length |Σₐ sₐ Cₐ(t)|, in the unit of
+        ``C``; ``u`` (T, 2) the worst unit direction in (N1, E1) ((1, 0) where the value is
+        zero); ``signs`` (n, T) the worst signs sₐ = ±1 of the axes.
     """
     C = np.asarray(C, dtype=float)
     n, T, _ = C.shape
@@ -428,7 +383,22 @@ def random_shape(p: Parameters, times: np.ndarray) -> np.ndarray:
     """ρ(t): k·σ(t)/δr of the four random rows together, each at its single bound.
 
     Held at t_out beyond the outage (the random errors are read within it).
-    At t_out it is √(Σⱼ 1) = 2 when every row peaks there.
+    At t_out it is √(Σⱼ 1) = 2 when every row peaks there. Each row's single bound
+    is δr/(k·max σ_r), so ρ depends on neither δr nor k. Evaluated every
+    :data:`RHO_STEP` s over [0, t_out] (and at t_out), interpolated linearly.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): the outage t_out, the Earth (R, g) and the
+        random rows' correlation times are read.
+    times : array_like
+        Times after the loss of GNSS [s]; beyond t_out the value at t_out.
+
+    Returns
+    -------
+    np.ndarray
+        ρ at ``times`` (their shape), a ratio to δr [1].
     """
     coarse, values = _rho_table(replace(p, source=""))
     return np.interp(np.minimum(np.asarray(times, dtype=float), p.outage), coarse, values)
@@ -441,7 +411,38 @@ def _rho_grid(p: Parameters, dt: float, n: int) -> np.ndarray:
 
 
 def terms(f, p: Parameters, h: str, dt: float = E.DT) -> Terms:
-    """The constraint terms of flight ``f`` in reading ``h`` (see the module docstring)."""
+    """The constraint terms of flight ``f`` in reading ``h``.
+
+    The normalised per-unit responses Êₐ of the 27 axes and the random term r(t) of the
+    constraint Σᵢ xᵢ·wᵢ(f, t, u) + z·r(t) ≤ 1 (docs/modules/specification_budget.md),
+    over the reading's window: :func:`terms_of` of one flight.
+
+    Parameters
+    ----------
+    f : envelope.Flight
+        The flight: its manoeuvres from ``start`` [s after the loss of GNSS] at the initial
+        speed [m/s].
+    p : Parameters
+        The frozen parameter set (SI units).
+    h : str
+        The reading of "within δr": "outage" (the window [0, t_out]) or "worst" (the paper's:
+        up to the end of the last manoeuvre + T_S/2 + 120 s, the drift row held at t_out).
+    dt : float
+        The time step [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    Terms
+        ``flight`` ``f``; ``time`` (T,) the window's times [s]; ``E`` (27, T, 2) the per-unit
+        responses in (N1, E1), each divided by its row's peak per unit over the envelope [1];
+        ``rows`` (27,) each axis' row (index in :data:`KEYS`); ``r`` (T,) the random term per
+        unit z, ρ(t)/(1 − margin) [1].
+
+    Raises
+    ------
+    RuntimeError
+        When the reading's window is not the start of the flight.
+    """
     return terms_of([f], p, h, dt)[0]
 
 
@@ -451,13 +452,38 @@ TERMS_CHUNK = 64
 
 
 def terms_of(flights, p: Parameters, h: str, dt: float = E.DT) -> list:
-    """:func:`terms` of every flight of ``flights``, their responses computed
-    together: each flight sampled up to the end of the reading's window only (δr
+    """:func:`terms` of every flight of ``flights``, their responses computed together.
+
+    Each flight is sampled up to the end of the reading's window only (δr
     there depends on the motion before it: the rest of the flight is not needed),
-    the flights of a chunk stacked (a shorter one continued by its own last sample,
-    straight flight) and their forcing convolved in one FFT
+    the flights of a chunk (:data:`TERMS_CHUNK`) stacked (a shorter one continued by its own
+    last sample, straight flight) and their forcing convolved in one FFT
     (:func:`envelope.sampled_rows`). Equal to :func:`envelope.response` cut to the
-    window, to rounding (another transform length)."""
+    window, to rounding (another transform length).
+
+    Parameters
+    ----------
+    flights : iterable of envelope.Flight
+        The flights.
+    p : Parameters
+        The frozen parameter set (SI units).
+    h : str
+        The reading of "within δr": "outage" (the window [0, t_out]) or "worst" (the paper's:
+        up to the end of the last manoeuvre + T_S/2 + 120 s, the drift row held at t_out).
+    dt : float
+        The time step [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    list of Terms
+        One per flight, in their order (fields as :func:`terms`'s: ``time`` [s], ``E`` [1],
+        ``rows``, ``r`` [1]).
+
+    Raises
+    ------
+    RuntimeError
+        When a reading's window is not the start of its flight.
+    """
     P = _peaks_per_unit(p, h)
     drift = KEYS.index("gyro.drift")
     prepared = []
@@ -492,11 +518,29 @@ def terms_of(flights, p: Parameters, h: str, dt: float = E.DT) -> list:
 
 
 def envelope_terms(p: Parameters, h: str, dt: float = E.DT) -> tuple:
-    """:func:`terms_of` every flight of :func:`envelope.flights`, kept in the process:
-    the allocations of both statistics, their Monte Carlos and the verdicts each ask
+    """:func:`terms_of` every flight of :func:`envelope.flights`, kept in the process.
+
+    The allocations of both statistics, their Monte Carlos and the verdicts each ask
     them. The responses depend on the envelope's fields only (computed once for
     any δr, margin or random rows); the random term is ``p``'s. Shared: read them,
-    do not write them."""
+    do not write them.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    h : str
+        The reading of "within δr": "outage" (the window [0, t_out]) or "worst" (the paper's:
+        up to the end of the last manoeuvre + T_S/2 + 120 s, the drift row held at t_out).
+    dt : float
+        The time step [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    tuple of Terms
+        One per flight of :func:`envelope.flights`, in its order (fields as :func:`terms`'s:
+        ``time`` [s], ``E`` [1], ``rows``, ``r`` = ρ(t)/(1 − margin) with ``p``'s margin [1]).
+    """
     unit = replace(E.without_unread(p), delta_r=1.0, margin=0.0, source="")
     q = replace(p, source="")
     return tuple(replace(tm, r=_rho_grid(q, float(dt), _grid_length(len(tm.time)))[:len(tm.time)]
@@ -519,7 +563,29 @@ def _grid_length(n: int) -> int:
 # --------------------------------------------------------------------------
 
 def weights(p: Parameters, method: str | None = None) -> tuple[np.ndarray, float]:
-    """The shape (equal: all 1) or the costs (weighted): (6 deterministic, random)."""
+    """The shape (equal: all 1) or the costs (weighted) of an allocation.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    tuple
+        ``(a, a_r)``: ``a`` (8,) np.ndarray, one per deterministic row in :data:`KEYS` order
+        (the six sensor rows, then ``initial.heading`` and ``initial.velocity``), and ``a_r``
+        (float) for the random rows together: all 1 for "equal"; for "weighted" the relative
+        costs of ``allocation.weights`` [1].
+
+    Raises
+    ------
+    ParameterError
+        When ``method`` is neither "equal" nor "weighted", or it is "weighted" and the
+        parameter set has no ``allocation.weights``.
+    """
     method = method or p.allocation_method
     if method not in METHODS:
         raise ParameterError(f"allocation.method: {method!r} is not allowed; use one of "
@@ -539,12 +605,32 @@ def _rho_max(p: Parameters) -> float:
 
 
 def conservative(p: Parameters, method: str | None = None) -> tuple[np.ndarray, float]:
-    """The triangle-inequality allocation of the method's shape: (x (6,), z).
+    """The triangle-inequality allocation of the method's shape.
 
     Each row alone at xᵢ stays within xᵢ·(1 − m)·δr on every flight at every
     time, the random rows at z within z·ρmax·δr, so Σᵢ xᵢ + z·ρmax/(1 − m) ≤ 1
     holds on every flight and every time whatever the signs: a proof that
-    needs no search of joint flights, and leaves room.
+    needs no search of joint flights, and leaves room. The fractions are λ times the
+    method's shape (:func:`weights`), λ the largest for which the sum is 1.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    tuple
+        ``(x, z)``: ``x`` (8,) np.ndarray, the fraction of each deterministic row's
+        single-error bound in :data:`KEYS` order [1]; ``z`` (float) the fraction of each
+        random row's single bound [1].
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
     """
     a, a_r = weights(p, method)
     lam = 1.0 / (a.sum() + a_r * _rho_max(p) / (1 - p.margin))
@@ -553,7 +639,7 @@ def conservative(p: Parameters, method: str | None = None) -> tuple[np.ndarray, 
 
 @dataclass(frozen=True)
 class JointAllocation:
-    """The unit's allocation and its governing joint flight (see the module docstring)."""
+    """The unit's allocation and its governing joint flight (docs/modules/specification_budget.md)."""
 
     method: str
     horizon: str
@@ -584,7 +670,42 @@ def allocate(p: Parameters, method: str | None = None, horizon: str | None = Non
 
     It depends on the envelope, the margin, the random rows' correlation times,
     the reading and the method, not on δr or k: the fractions scale every
-    bound, which is proportional to δr.
+    bound, which is proportional to δr. Cutting planes on the linear programme over
+    every enumerated flight (HiGHS), then the governing joint flight and the next largest
+    (:data:`REFINE_FLIGHTS` in all) refined and evaluated at :data:`envelope.FINE_DT`, the
+    allocation pulled back towards the conservative one to cover the largest peak found.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+    dt : float
+        The time step of the search [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    JointAllocation
+        ``method``, ``horizon``; ``x`` (8 floats, :data:`KEYS` order) and ``z``: the fractions
+        of the deterministic rows' single-error bounds and of the random rows' single bounds
+        [1]; ``x_conservative``, ``z_conservative`` (:func:`conservative`) [1]; ``peak``, the
+        largest Σᵢ xᵢwᵢ + z·r over the searched flights (≤ 1), ``deterministic_peak`` and
+        ``random_peak`` (max of z·r(t)) of its two parts, all per (1 − margin)·δr [1];
+        ``governing`` (envelope.Flight) and ``governing_time`` [s after the loss of GNSS] of the
+        joint worst case, ``signs`` (27 values ±1) and ``direction`` (unit vector in (N1, E1))
+        there; ``flights`` (searched), ``cuts``, ``rounds`` (linear programmes solved);
+        ``rho`` = (times [s], ρ(t) [1]) and ``tradeoff_det`` = (times [s], the largest
+        deterministic load at x = 1 [1]) on the trade-off grid.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    RuntimeError
+        When a linear programme fails or the cutting planes or the refinement do not converge.
     """
     method = method or p.allocation_method
     weights(p, method)                               # refuse a bad method early
@@ -785,8 +906,23 @@ def tradeoff(a: JointAllocation, p: Parameters, n: int = 41) -> pd.DataFrame:
     For a fraction z of their single bounds given to the random rows, the
     largest uniform fraction λ of the single-error bounds the deterministic rows
     can take on the searched flights: λ(z) = minₜ (1 − z·r(t)) / D(t), D(t) the
-    largest deterministic load at every single-error bound (all flights).
-    Returns a DataFrame indexed by z with λ and the two parts' shares of δr.
+    largest deterministic load at every single-error bound (all flights),
+    r(t) = ρ(t)/(1 − margin).
+
+    Parameters
+    ----------
+    a : JointAllocation
+        An allocation of :func:`allocate` (its ``rho`` and ``tradeoff_det`` are read).
+    p : Parameters
+        The frozen parameter set (SI units) of the allocation (its margin is read).
+    n : int
+        The number of values of z, from 0 to 1/max r (default 41).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by z [1]; columns ``lambda`` (λ [1], at least 0), ``deterministic share``
+        ((1 − margin)·λ·max D) and ``random share`` (z·max ρ), the parts' peaks as ratios to δr.
     """
     import pandas as pd
     t, rho = (np.asarray(v) for v in a.rho)
@@ -805,17 +941,47 @@ def tradeoff(a: JointAllocation, p: Parameters, n: int = 41) -> pd.DataFrame:
 
 
 def every_error_alone_peak(a: JointAllocation, p: Parameters) -> float:
-    """(|deterministic| + k·σ)/δr, at the worst time, of a unit with every error at
+    """The peak of a unit with every error at its single-error bound, per δr.
+
+    (|deterministic| + k·σ)/δr, at the worst time, of a unit with every error at
     its *single-error* bound (each of which spends all of δr alone), on the searched
-    flights: what signing the single-error bounds would allow."""
+    flights: what signing the single-error bounds would allow.
+
+    Parameters
+    ----------
+    a : JointAllocation
+        An allocation of :func:`allocate` (its ``rho`` and ``tradeoff_det`` are read).
+    p : Parameters
+        The frozen parameter set (SI units) of the allocation (its margin is read).
+
+    Returns
+    -------
+    float
+        max over t of (1 − margin)·D(t) + ρ(t), a ratio to δr [1].
+    """
     _, rho = (np.asarray(v) for v in a.rho)
     _, D = (np.asarray(v) for v in a.tradeoff_det)
     return float(np.max((1 - p.margin) * D + rho))
 
 
 def plot_tradeoff(a: JointAllocation, p: Parameters):
-    """λ (deterministic) against z (random): the optimum, the chosen point and the
-    conservative line."""
+    """λ (deterministic) against z (random): the trade-off of :func:`tradeoff`.
+
+    The joint optimum over the searched flights, the published point (equal
+    fractions), the conservative line and its point.
+
+    Parameters
+    ----------
+    a : JointAllocation
+        An allocation of :func:`allocate` (its ``rho`` and ``tradeoff_det`` are read).
+    p : Parameters
+        The frozen parameter set (SI units) of the allocation (its margin is read).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (one axes: z [1] across, λ [1] up).
+    """
     import matplotlib.pyplot as plt
     df = tradeoff(a, p)
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
@@ -844,7 +1010,36 @@ def plot_tradeoff(a: JointAllocation, p: Parameters):
 # --------------------------------------------------------------------------
 
 def bounds(p: Parameters, method: str | None = None, horizon: str | None = None) -> dict:
-    """The allocated (jointly sufficient) limits, SI: every deterministic and random row."""
+    """The allocated (jointly sufficient) limits, SI: every deterministic and random row.
+
+    Each is its fraction of :func:`allocate` times its single-error bound
+    (:func:`spec.bound` in the reading, :func:`random_rows.bound`).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    dict
+        ``{key: limit}`` for every deterministic row (:data:`KEYS`: ``gyro.drift`` [rad/s],
+        ``gyro.scale_factor`` and ``accel.scale_factor`` [1], ``gyro.misalignment`` and
+        ``accel.misalignment`` [rad], ``accel.bias`` [m/s²], ``initial.heading`` [rad],
+        ``initial.velocity`` [m/s]: maxima, each axis, either sign; inf where the envelope
+        does not excite the row) and every random row (:data:`RANDOM_KEYS`: ``gyro.arw``
+        [rad/√s], ``gyro.bias_instability`` [rad/s], ``accel.vrw`` [m/s/√s],
+        ``accel.bias_instability`` [m/s²]: 1σ of the process, each axis).
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     a = allocate(p, method, horizon)
     h = horizon or p.horizon
     out = {k: a.x[i] * spec.bound(k, p, h) for i, k in enumerate(KEYS)}
@@ -853,7 +1048,35 @@ def bounds(p: Parameters, method: str | None = None, horizon: str | None = None)
 
 
 def conservative_bounds(p: Parameters, method: str | None = None, horizon: str | None = None) -> dict:
-    """The triangle-inequality limits of the same shape, SI."""
+    """The triangle-inequality limits of the same shape, SI.
+
+    :func:`conservative`'s fractions times the single-error bounds.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    dict
+        ``{key: limit}`` for every deterministic row (:data:`KEYS`: ``gyro.drift`` [rad/s],
+        ``gyro.scale_factor`` and ``accel.scale_factor`` [1], ``gyro.misalignment`` and
+        ``accel.misalignment`` [rad], ``accel.bias`` [m/s²], ``initial.heading`` [rad],
+        ``initial.velocity`` [m/s]: maxima, each axis, either sign; inf where the envelope
+        does not excite the row) and every random row (:data:`RANDOM_KEYS`: ``gyro.arw``
+        [rad/√s], ``gyro.bias_instability`` [rad/s], ``accel.vrw`` [m/s/√s],
+        ``accel.bias_instability`` [m/s²]: 1σ of the process, each axis).
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     x, z = conservative(p, method)
     h = horizon or p.horizon
     out = {k: x[i] * spec.bound(k, p, h) for i, k in enumerate(KEYS)}
@@ -862,7 +1085,30 @@ def conservative_bounds(p: Parameters, method: str | None = None, horizon: str |
 
 
 def json_section(p: Parameters, method: str | None = None) -> dict:
-    """The CLI JSON's top-level ``budget``."""
+    """The CLI JSON's top-level ``budget``.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    dict
+        ``method``, ``reading`` (the horizon); ``deterministic_share``, ``random_share`` and
+        ``joint_peak_ratio`` (the peaks of the two parts and of their sum, ratios to δr [1]);
+        ``equal_fraction`` (z for "equal", else None), ``random_fraction`` (z) and
+        ``random_fraction_conservative`` [1]; ``governing_flight`` (words) and
+        ``governing_time_s`` [s after the loss of GNSS]; ``flights``, ``cuts`` (counts);
+        ``initial`` (:func:`initial_json`); ``rule`` (the constraint in words).
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     a = allocate(p, method)
     return {"method": a.method, "reading": a.horizon,
             "deterministic_share": (1 - p.margin) * a.deterministic_peak,
@@ -878,8 +1124,31 @@ def json_section(p: Parameters, method: str | None = None) -> dict:
 
 
 def json_extra(p: Parameters, method: str | None = None) -> dict:
-    """Per-row additions to the CLI JSON: ``allocated``, ``allocated_conservative``,
-    the fraction of the single-error bound and the statistic."""
+    """Per-row additions to the CLI JSON.
+
+    ``allocated``, ``allocated_conservative``, the fraction of the single-error
+    bound and the statistic, for the six sensor rows (:data:`ROW_KEYS`).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    dict
+        ``{key: {"allocated", "allocated_display", "allocated_conservative",
+        "allocated_fraction", "allocation_method", "statistic"}}``: the limits SI (as
+        :func:`bounds`; None where the envelope does not limit the row), the display string,
+        the fraction [1], the method, the limit's statistic.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     a = allocate(p, method)
     b, c = bounds(p, method), conservative_bounds(p, method)
     out = {}
@@ -895,9 +1164,32 @@ def json_extra(p: Parameters, method: str | None = None) -> dict:
 
 
 def initial_json(p: Parameters, method: str | None = None) -> dict:
-    """The errors at the loss as rows of the budget (SI): ``{key: {"si_unit", "spec",
-    "allocated", "allocated_fraction", "display", "allocated_display", "governing_flight",
-    "model", "statistic"}}``; their allocated values are requirements on the aided solution."""
+    """The errors at the loss as rows of the budget (SI).
+
+    Their allocated values are requirements on the aided solution.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    dict
+        ``{key: {"si_unit", "spec", "allocated", "allocated_fraction", "display",
+        "allocated_display", "governing_flight", "model", "statistic"}}`` for
+        ``initial.heading`` [rad] and ``initial.velocity`` [m/s]: the SI unit, the
+        single-error bound and the allocated limit SI (in ``p.horizon``), the fraction [1],
+        their display strings, the single error's governing flight (words), the model ("Earth
+        and transport rates" or "the book's channel"), the limit's statistic.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     a = allocate(p, method)
     b = bounds(p, method)
     out = {}
@@ -921,15 +1213,50 @@ STATISTIC_OF = {"initial.heading": "maximum, either sign",
 
 
 def statistic_of(key: str) -> str:
-    """The statistic of row ``key``'s limit (one definition for every table)."""
+    """The statistic of row ``key``'s limit (one definition for every table).
+
+    Parameters
+    ----------
+    key : str
+        A row: a deterministic one (:data:`KEYS`) or a random one (:data:`RANDOM_KEYS`).
+
+    Returns
+    -------
+    str
+        "maximum, each axis, either sign" (a deterministic row; the heading at the loss:
+        "maximum, either sign"; the velocity: "maximum, each horizontal axis, either sign") or
+        "one sigma of the process, each axis" (a random row).
+    """
     if key in STATISTIC_OF:
         return STATISTIC_OF[key]
     return STATISTIC["random" if key in RANDOM_KEYS else "deterministic"]
 
 
 def table(p: Parameters, method: str | None = None) -> pd.DataFrame:
-    """Per row: the single-error bound, the allocated limit, the conservative limit,
-    their ratio; display units."""
+    """Per row: the single-error bound, the allocated limit, the conservative limit, their ratio.
+
+    Display units (°/h, ppm, ″, m/s² and µg, °, m/s; the random rows in their datasheet units).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``requirement`` (sensor and error), one row per deterministic row
+        (:data:`KEYS`) then per random row; columns ``single-error bound``, ``allocated
+        limit``, ``conservative limit`` (display strings) and ``allocated / conservative``
+        (the ratio [1], two decimals).
+
+    Raises
+    ------
+    ParameterError
+        As :func:`weights` (a bad method, or "weighted" without weights).
+    """
     import pandas as pd
     a = allocate(p, method)
     b, c = bounds(p, method), conservative_bounds(p, method)
@@ -952,9 +1279,26 @@ def table(p: Parameters, method: str | None = None) -> pd.DataFrame:
 
 
 def signable_table(p: Parameters) -> pd.DataFrame:
-    """The table a reviewer signs: per row the shall-value (the allocated limit),
+    """The table a reviewer signs.
+
+    Per row the shall-value (the allocated limit, ``p.allocation_method``),
     its unit and statistic, the single-error bound (context), the paper's value
-    in that unit, and the governing flight of the error alone (display strings)."""
+    in that unit, and the governing flight of the error alone (display strings).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``requirement``: the six sensor rows, the two errors at the loss, the four
+        random rows; columns ``shall not exceed`` (number in the display unit), ``unit``,
+        ``statistic``, ``single-error bound``, ``paper's value`` (numbers in that unit, "—"
+        where none), ``single-error bound / paper's value`` and ``governing flight (single
+        error)``.
+    """
     import pandas as pd
     b = bounds(p)
     rows = []
@@ -990,11 +1334,32 @@ def signable_table(p: Parameters) -> pd.DataFrame:
 # --------------------------------------------------------------------------
 
 def sensitivity(p: Parameters, field: str, values) -> pd.DataFrame:
-    """Each row's closed-form single-manoeuvre bound (display unit) against one
-    parameter, by ``spec.single_bound`` (the generated module: fast enough for
+    """Each row's closed-form single-manoeuvre bound (display unit) against one parameter.
+
+    By ``spec.single_bound`` (the generated module: fast enough for
     a sweep; the envelope bound moves with it, see the specification chapter).
 
-    ``values`` are SI floats of ``field`` (outage [s], delta_r [m], bank [rad]).
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    field : str
+        The parameter swept: a quantity field of :class:`Parameters` (``outage``,
+        ``delta_r``, ``bank`` ...).
+    values : array_like
+        The values of ``field``, SI floats (outage [s], delta_r [m], bank [rad]), each
+        checked against the field's range.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``values`` (named ``field``, SI); one column per sensor row
+        (:data:`ROW_KEYS`), its bound in the row's display unit (°/h, ppm, ″, µg).
+
+    Raises
+    ------
+    ParameterError
+        When ``field`` is unknown or a value is out of its range.
     """
     import pandas as pd
     data = {k: [spec.in_unit(k, spec.single_bound(k, p.with_overrides(**{field: float(v)})))[0]
@@ -1003,7 +1368,34 @@ def sensitivity(p: Parameters, field: str, values) -> pd.DataFrame:
 
 
 def plot_sensitivity(p: Parameters, field: str, values, xscale: float, xlabel: str):
-    """Six panels, one per row, bound (display unit) against ``field``."""
+    """Six panels, one per row, bound (display unit) against ``field``.
+
+    The data of :func:`sensitivity`, on a logarithmic scale, the parameter set's
+    value marked.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    field : str
+        The parameter swept (as :func:`sensitivity`).
+    values : array_like
+        Its values, SI floats (outage [s], delta_r [m], bank [rad]).
+    xscale : float
+        The SI value of one unit of the x axis (60 for an outage in minutes): x = value / xscale.
+    xlabel : str
+        The x axis' label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (2 × 3 panels).
+
+    Raises
+    ------
+    ParameterError
+        When ``field`` is unknown or a value is out of its range.
+    """
     import matplotlib.pyplot as plt
     df = sensitivity(p, field, values)
     fig, axes = plt.subplots(2, 3, figsize=(10, 5.2), sharex=True)

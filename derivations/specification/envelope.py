@@ -1,103 +1,24 @@
-"""The flight envelope, and the bounds that hold for every flight in it.
+"""The flight envelope, and the single-error bounds that hold for every flight in it.
 
-The tables of the paper bound each error on one characteristic manoeuvre
-flown alone. A requirement must hold for every flight the aircraft may fly
-during an outage: this module declares that set of flights (the *envelope*,
-from the parameter file) and finds, for each row, the largest error magnitude
-that keeps the horizontal position error within δr on all of them.
+The paper bounds each error on one manoeuvre flown alone; this module declares the
+flights an outage may contain (the *envelope*, from the parameter file: :func:`flights`,
+with :func:`loss_in_turn_flights` when GNSS may be lost in a turn) and finds, for each
+row of :data:`ROW_KEYS`, the largest error that keeps the horizontal position error
+within δr on all of them.
 
-The linear model, for any flight
---------------------------------
-The one-channel model (3)-(4) in the ψ-angle form: with ψ = α − δr/R
-(substituted in :func:`psi_form_check`), (3)-(4) read
+* :func:`response`, :func:`sampled_rows`: the linear ψ-angle model, δr(t) per unit error
+  of every axis of every row along one flight (or any sampled motion);
+* :func:`envelope_bounds`: ``{(row, horizon): RowBound}``, each row's bound, governing
+  flight, worst signs and peak time; :func:`bound`, :func:`governing_flight` read one row;
+* :func:`verification_flights`: the flights the strapdown verification flies.
 
-    δr̈ = −ν²·δr − g·ψ + δa,    ψ̇ = δω,
+Units are SI (m, s, rad, m/s, m/s²; a bound in its row's SI unit). The horizons
+(:data:`HORIZONS`): ``"outage"`` (within δr up to t_out) and ``"worst"`` (the paper's
+reading: the peak up to the last manoeuvre's end + T_S/2 + 120 s; the drift row at
+t ≤ t_out in both). A bound is (1 − m)·δr / (the largest peak per unit error), with the
+model margin m (``requirement.margin``) for what the linear model leaves out.
 
-so the attitude error ψ is driven by the gyros alone and the position error
-is the response of an undamped oscillator to the horizontal specific-force
-error. Two such channels (along N1 and E1) and the vertical component ψ_U
-(the heading error) make the horizontal model: the computed specific force is
-(I + [ψ×])·f, so the horizontal forcing is
-
-    F = [−ψ × f]_h + [C_nb·δf_b]_h − [C_nb·δf_b]_h(t = 0)
-
-(the last term is levelling: at the loss of GNSS the tilt balances the
-accelerometer error of straight flight, :mod:`derivations.theory.turn`; when
-GNSS is lost in a turn, the horizontal error in the turn's specific force, as
-the aided filter's velocity fixes leave it, :func:`loss_in_turn_flights`), and
-
-    δr(t) = ∫₀ᵗ h(t − s)·F(s) ds,   h(τ) = sin(ντ)/ν,
-
-with h the channel's velocity-step response from dsolve
-(:func:`derivations.theory.channel.velocity_step_response`). The gyro errors enter
-through eq. (1) at the body rates of the flight, ψ = ∫ C_nb·δω_b dt; the
-accelerometer errors through eq. (2) at the specific force of the flight
-(gravity plus the turn's centripetal and the speed change's longitudinal
-acceleration). Every formula is the derived one, printed by
-:mod:`derivations.codegen` into :mod:`derivations.generated.linear_model`: the
-error lines (:func:`derivations.theory.sensor_models.error_lines`), the attitude
-C_nb(ψ, φ) (:mod:`derivations.theory.turn`), and h. The flights are sampled by
-:func:`derivations.simulation.trajectories.sample`, the same profiles the strapdown
-simulation flies, so roll-in, turn and roll-out take their real time.
-For a single instantaneous manoeuvre this reduces to the rows of
-:mod:`derivations.theory.bounds` (tested).
-
-Worst case over the envelope: an exact small optimisation
----------------------------------------------------------
-δr is linear in the error vector e (every axis of a row at ±b), so for one
-flight the worst case over the signs is the largest of the 2ⁿ⁻¹ sign
-patterns (enumerated exactly, n ≤ 6) and the peak is proportional to b. The
-worst case over flights is the maximum over the enumerated family of
-:func:`flights`: every order of up to ``turns`` turns and ``speed_changes``
-speed changes, turn angles on a grid up to the largest heading change (the
-largest itself included) in both directions, with and without reversals when
-allowed, the largest bank and the bank of the largest γ + sin 2γ (60°) when
-the envelope reaches it, every initial speed of the range's ends, every dV
-sign allowed, and manoeuvre start times at the beginning, the middle and the
-end of the outage; and, when the parameter file lets GNSS be lost in a turn
-(``aided.loss = turn``), the flights that start in the aided turn at its bank
-(:func:`loss_in_turn_flights`). Grid refinement is tested (the bound changes by
-less than its stated resolution). The bound of a row is
-
-    b = (1 − m)·δr / max over flights, signs and t of |δr|(t) per unit b,
-
-with the stated model margin m (parameter ``requirement.margin``), which
-covers the difference between this linear model and the nonlinear strapdown
-simulation (Earth model, transport rate, products of errors).
-
-How the search is computed
---------------------------
-In four steps, each plain:
-
-1. **every flight**, in batches (:func:`_search_peaks`): the peak of every row,
-   both horizons, on the grid t = k·DT. A row other than the drift has no
-   forcing before the first manoeuvre and a constant one after the last, so its
-   forcing is computed over the manoeuvres' window only, and after the window
-   δr is the window's free oscillation plus the step response to the constant
-   forcing (:func:`_window_peaks`); the drift row within the outage
-   (:func:`_drift_peaks`). Rounding aside (1e-12 of the largest peak), these are
-   the peaks of :func:`response`; equal peaks (mirror flights) stay equal;
-2. **the governing flight**: among the flights within :data:`TIE` of the
-   largest peak, the simplest (fewest manoeuvres, earliest start, the first of
-   :func:`flights` on a tie);
-3. **refinement** (:func:`_refine`): each turn angle, then the start, by bounded
-   scalar maximisation (scipy) of the row's peak from its full response
-   (:func:`_row_peak`, the FFT convolution of :func:`response`);
-4. **the bound**: the refined flight's peak on the fine grid FINE_DT, never below
-   the largest peak found.
-
-Steps 2-4 read only full responses, which are today's to the last bit, so the
-single-error bounds and governing flights are exactly those of the flight-by-flight
-search kept as the baseline (``benchmarks/envelope_baseline.py``, tested).
-
-Horizons
---------
-* ``outage``: GNSS is lost at t = 0 and the error must stay within δr until
-  t_out; manoeuvres start anywhere in the outage.
-* ``worst`` (the paper's reading): the error excited by the manoeuvres of the
-  outage is taken at its peak whenever it comes, up to the end of the last
-  manoeuvre + T_S/2 + 120 s. The drift row is taken at t ≤ t_out in both
-  readings (a constant drift's error grows without bound).
+The method in detail: docs/modules/specification_envelope.md.
 """
 from __future__ import annotations
 
@@ -217,6 +138,34 @@ def segments(flight: Flight, p: Parameters, g: float):
     (a turn in progress at the loss: its roll-out alone); where ``g`` is larger,
     such a turn is flown as its ramps alone in ``g``, a heading change larger by
     the ratio of the two gravities (rather than a turn that cannot be flown).
+
+    Parameters
+    ----------
+    flight : Flight
+        The flight: its manoeuvres (turns: signed heading change [rad], positive to
+        the right, and bank [rad]; speed changes: signed dV [m/s]) flown back to back
+        after ``flight.start`` [s] of straight flight, from the speed ``flight.speed`` [m/s].
+    p : Parameters
+        The parameter set; reads the roll rate ``p.roll_rate`` [rad/s], the longitudinal
+        acceleration ``p.acceleration`` [m/s²] and the file's gravity ``p.gravity`` [m/s²].
+    g : float
+        Gravity the turns are coordinated in [m/s²].
+
+    Returns
+    -------
+    list of derivations.simulation.trajectories.Segment
+        A straight segment of ``flight.start`` [s] when it is positive, then one
+        segment per manoeuvre: a coordinated level turn
+        (:func:`derivations.simulation.trajectories.turn`) or a speed change at
+        ``p.acceleration`` (:func:`derivations.simulation.trajectories.speed_change`).
+        Empty for straight flight from t = 0.
+
+    Raises
+    ------
+    ValueError
+        A manoeuvre that cannot be flown: a turn whose heading change is smaller than
+        its ramps' at ``g`` = ``p.gravity``, a bank outside (0, π/2), a roll rate, speed
+        or acceleration that is not positive.
     """
     from ..simulation import trajectories as tr
     segs = [tr.straight(flight.start)] if flight.start > 0 else []
@@ -235,7 +184,29 @@ def segments(flight: Flight, p: Parameters, g: float):
 
 
 def duration(flight: Flight, p: Parameters) -> float:
-    """Time from the loss of GNSS to the end of the last manoeuvre [s]."""
+    """Time from the loss of GNSS to the end of the last manoeuvre [s].
+
+    The sum of the durations of :func:`segments` in the file's gravity, the straight
+    flight before the first manoeuvre (``flight.start``) included.
+
+    Parameters
+    ----------
+    flight : Flight
+        The flight.
+    p : Parameters
+        The parameter set (roll rate [rad/s], acceleration [m/s²], gravity [m/s²]).
+
+    Returns
+    -------
+    float
+        The duration [s]: ``flight.start`` plus the manoeuvres' durations (0 for
+        straight flight from t = 0).
+
+    Raises
+    ------
+    ValueError
+        As :func:`segments`: a manoeuvre that cannot be flown.
+    """
     return float(sum(s.duration for s in segments(flight, p, p.gravity)))
 
 
@@ -271,14 +242,43 @@ def _orders(p: Parameters):
 
 
 def flights(p: Parameters, timing: bool = True) -> list[Flight]:
-    """The enumerated flights of the envelope (see the module docstring).
+    """The enumerated flights of the envelope (the family: docs/modules/specification_envelope.md).
+
+    Every order of up to ``p.turns`` turns and ``p.speed_changes`` speed changes is
+    flown from both ends of the speed range (``p.speed_min``, ``p.speed``), at the
+    largest bank ``p.bank`` and at min(``p.bank``, 60°) (speed changes alone at
+    ``p.bank`` only), each speed change of magnitude ``|p.delta_v|`` with every sign
+    ``p.delta_v_sign`` allows. A single turn takes every angle of the grid of
+    :data:`ANGLE_STEPS` equal steps up to ``|p.turn_angle|``, right and left; in a
+    sequence of two or more turns each turn is half the largest heading change or
+    the largest, the first to the right (a mirror flight is covered by both
+    directions of single turns, and the sign search), the others either way with
+    ``p.reversals``, else the same way.
 
     A sequence is kept only if every turn fits the roll rate and bank (the
-    heading change of the roll-in and roll-out ramps alone must not exceed
-    it) and the speed stays within [speed_min, speed]. Same-direction
-    sequences are kept only up to a total heading change of 360°, and only
-    when every turn takes the largest angle (smaller ones are covered by a
-    single turn of their sum when that is within the largest heading change).
+    heading change of the roll-in and roll-out ramps alone must not exceed it) and
+    the speed stays within [speed_min, speed]. Same-direction sequences are kept
+    only up to a total heading change of 360°.
+
+    Parameters
+    ----------
+    p : Parameters
+        The envelope: ``turns``, ``speed_changes``, ``reversals``, ``delta_v_sign``,
+        ``turn_angle`` [rad], ``bank`` [rad], ``roll_rate`` [rad/s], ``delta_v`` [m/s],
+        ``acceleration`` [m/s²], ``speed_min`` and ``speed`` [m/s], ``outage`` [s], and the
+        ``aided`` section (:func:`loss_in_turn_flights`).
+    timing : bool
+        True (default): every sequence, of duration d [s] (:func:`duration`), starts at
+        0, halfway, ½·(t_out − d), and at the end of the outage, t_out − d (a start
+        below 0 is taken as 0; starts rounded to 1 ms; a positive start at or after
+        t_out is dropped). False: every sequence starts at 0.
+
+    Returns
+    -------
+    list of Flight
+        The straight level flight at ``p.speed`` first, then the manoeuvre sequences
+        at their starts, then :func:`loss_in_turn_flights`; exact duplicates dropped,
+        the order kept.
     """
     angles = _turn_angles(p)
     out = [Flight((), p.speed)]
@@ -349,9 +349,22 @@ LOSS_STEPS = 4
 
 
 def loss_turn(p: Parameters):
-    """``(bank, turn angle)`` [rad] of the turn in which GNSS may be lost (the
-    aided pattern's, ``aided.loss = turn``), or None (the loss in straight
-    flight: no ``aided`` section, or ``aided.loss = straight``)."""
+    """The turn in which GNSS may be lost (the aided pattern's), or None.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set; reads its ``aided`` section (``p.aided``, an
+        :class:`derivations.specification.params.Aided` or None).
+
+    Returns
+    -------
+    tuple of float, or None
+        ``(bank, turn angle)``: the aided turn's bank [rad] and the magnitude of its
+        heading change [rad], when ``aided.flown = turns`` and ``aided.loss = turn``;
+        None for the loss in straight flight (no ``aided`` section, ``aided.loss =
+        straight``, or an aided pattern without turns).
+    """
     a = getattr(p, "aided", None)
     if a is None or a.loss != "turn" or a.flown != "turns":
         return None
@@ -371,8 +384,8 @@ def loss_in_turn_flights(p: Parameters) -> list:
 
     The aircraft is at the aided turn's bank at t = 0 (the filter levelled at
     that attitude: the tilt balances the accelerometer errors in the turn's
-    specific force, see :func:`_kinematics`) and at the aided speed
-    ``flight.speed``; the rest of the turn, right or left, on a grid of
+    specific force, see :func:`_kinematics`) and at the aided speed, the file's
+    ``flight.speed`` (``p.speed``); the rest of the turn, right or left, on a grid of
     :data:`LOSS_STEPS` steps of the heading change still to come, is flown
     alone, or followed by one manoeuvre of the envelope: a turn of each angle
     of the single turns' grid, the same way or (with reversals) the other way
@@ -380,6 +393,23 @@ def loss_in_turn_flights(p: Parameters) -> list:
     outage's), or a speed change of each allowed sign. As in every sequence of
     the envelope, the manoeuvres follow each other without a straight leg.
     Empty when the loss is in straight flight.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: the aided turn (``p.aided``: bank [rad], heading change
+        [rad]), the envelope's ``turns``, ``reversals``, ``speed_changes``,
+        ``delta_v_sign``, ``turn_angle`` [rad], ``bank`` [rad], ``roll_rate`` [rad/s],
+        ``delta_v``, ``speed_min`` and ``speed`` [m/s].
+
+    Returns
+    -------
+    list of Flight
+        Each starting at t = 0 (``start`` 0) at ``p.speed`` [m/s] with the turn in
+        progress (``in_progress``; angle: the signed heading change still to come
+        [rad], from the roll-out alone to the aided turn less its roll-in, positive
+        right), right ones first; empty when the loss is in straight flight or the
+        aided turn is too short to be in progress.
     """
     lt = loss_turn(p)
     if lt is None:
@@ -409,10 +439,30 @@ def loss_in_turn_flights(p: Parameters) -> list:
 
 
 def least_turn(bank: float, p: Parameters, V: float, in_progress: bool = False) -> float:
-    """The smallest heading change [rad] of a coordinated turn at ``bank``, roll
-    rate ``p.roll_rate``, speed ``V`` and the file's gravity: its roll-in and
+    """The smallest heading change of a coordinated turn at ``bank``.
+
+    At roll rate ``p.roll_rate``, speed ``V`` and the file's gravity: its roll-in and
     roll-out, or its roll-out alone ``in_progress``
-    (:func:`derivations.simulation.trajectories.least_turn`)."""
+    (:func:`derivations.simulation.trajectories.least_turn`).
+
+    Parameters
+    ----------
+    bank : float
+        Bank of the turn [rad] (its magnitude).
+    p : Parameters
+        The parameter set; reads ``p.roll_rate`` [rad/s] and ``p.gravity`` [m/s²].
+    V : float
+        Speed [m/s].
+    in_progress : bool
+        The turn is already at its bank at the start (GNSS lost in the turn): its
+        roll-out alone counts (default False: both ramps).
+
+    Returns
+    -------
+    float
+        The heading change [rad]: 2·(g/(V·p))·(−ln cos φ) for both ramps, p the roll
+        rate and φ the bank, half of it ``in_progress``.
+    """
     from ..simulation import trajectories as tr
     return tr.least_turn(bank, p.roll_rate, V, p.gravity, in_progress)
 
@@ -432,11 +482,20 @@ def _turn_fits(angle, bank, p, V, in_progress=False):
 # derivations/generated/linear_model.py: the attitude C_nb(ψ, φ), the error
 # lines of every row in the level frame (C_nb·∂δ/∂e), the channel's
 # velocity-step response h and its split h(a − s) = Σ_k u_k(a)·v_k(s). The
-# steps below are the plain sums of the module docstring; the search (further
-# down) evaluates the same sums for many flights at once.
+# steps below are the plain sums of docs/modules/specification_envelope.md; the
+# search (further down) evaluates the same sums for many flights at once.
 
 def psi_form_check() -> bool:
-    """(3)-(4) with α = ψ + δr/R give ψ̇ = δω and δr̈ = −ν²δr − gψ + δa."""
+    """(3)-(4) with α = ψ + δr/R give ψ̇ = δω and δr̈ = −ν²δr − gψ + δa.
+
+    Symbolic (SymPy): substitutes α = ψ + δr/R into the channel's kinematic model
+    (:func:`derivations.theory.channel.kinematic_model`), with ν² = g/R.
+
+    Returns
+    -------
+    bool
+        True when both identities simplify to zero.
+    """
     import sympy as sp
 
     from ..theory.channel import kinematic_model
@@ -573,7 +632,8 @@ def _channel(F: np.ndarray, first, dt: float, p: Parameters):
     ``first`` + 1, …, at the midpoints (i + ½)·dt): δr at the samples after
     each step, ``first`` + 1, ….
 
-    δr(t_{j+1}) = Σ_{i ≤ j} F_i·h(t_j + dt/2 − t_i) = Σ_k u_k(t_j + dt/2)·Σ_{i ≤ j} v_k(t_i)·F_i,
+    δr(t_{j+1}) = Σ_{i ≤ j} F_i·h(t_j + dt/2 − t_i)
+                = Σ_k u_k(t_j + dt/2)·Σ_{i ≤ j} v_k(t_i)·F_i,
     with h split into products (generated): a causal convolution by cumulative
     sums. ``first`` may be an array (one first step per flight, leading axis).
     Returns ``(δr, S)``: δr at those samples and the running sums S_k (the sums
@@ -610,11 +670,39 @@ def _row_responses(flight: Flight, p: Parameters, dt: float, keys, earth: bool =
 
 
 def sampled_rows(V, hd, roll, p: Parameters, dt: float, keys=ROW_KEYS, earth: bool = False) -> dict:
-    """``{key: (m, ..., T, 2)}``: δr per unit error of every axis of the rows ``keys``
-    along sampled motions: speed ``V`` [m/s], heading ``hd`` and bank ``roll`` [rad]
-    on t = k·dt (last axis; leading axes are flights, each levelled at its first
-    sample). The model of :func:`response` for any motion: an envelope flight's,
-    or a real track's (:mod:`derivations.flights`)."""
+    """δr per unit error of every axis of the rows ``keys`` along sampled motions.
+
+    The model of :func:`response` for any motion: an envelope flight's, or a real
+    track's (:mod:`derivations.flights`). Each motion is levelled at its first
+    sample (its attitude and specific force there, the loss of GNSS); δr = h * F
+    by FFT.
+
+    Parameters
+    ----------
+    V : array_like
+        Speed [m/s] at the samples t = k·dt (last axis; leading axes are flights).
+    hd : array_like
+        Heading [rad] from N1 towards E1 (positive to the right), same shape as ``V``.
+    roll : array_like
+        Bank [rad] (positive in a right turn), same shape as ``V``.
+    p : Parameters
+        The parameter set; reads ``p.gravity`` [m/s²], ``p.radius`` [m] and, with
+        ``earth``, ``p.latitude`` [rad].
+    dt : float
+        Sample step [s].
+    keys : iterable of str
+        Row keys of :data:`ROW_ERRORS` (default: all of :data:`ROW_KEYS`).
+    earth : bool
+        The gyros also read the Earth rate and the transport rate, N1 taken as north
+        at ``p.latitude`` (default False: the paper's model).
+
+    Returns
+    -------
+    dict
+        ``{key: ndarray (m, ..., T, 2)}``: δr [m per SI unit of the row's error] of each
+        of the row's m axes (in the order of :data:`ROW_ERRORS`), at the T samples,
+        in the level frame (N1, E1); zero at the first sample.
+    """
     V, hd, roll = (np.asarray(a, dtype=float) for a in (V, hd, roll))
     n = hd.shape[-1]
     kin = _kinematics(V, hd, roll, hd[..., 0], dt, p, earth, roll[..., 0])
@@ -640,6 +728,32 @@ def response(flight: Flight, p: Parameters, dt: float = DT, earth: bool = False)
     bounds leave them out (``earth=False``); the prediction of
     :mod:`derivations.specification.predict` includes them, since for an industrial unit
     with milliradian misalignments they are not small.
+
+    Parameters
+    ----------
+    flight : Flight
+        The flight, from the loss of GNSS at t = 0.
+    p : Parameters
+        The parameter set (manoeuvre rates, gravity [m/s²], radius [m], outage [s];
+        with ``earth`` the latitude [rad]).
+    dt : float
+        Time step [s] (default :data:`DT`, 2 s).
+    earth : bool
+        The gyros also read the Earth rate and the transport rate (default False).
+
+    Returns
+    -------
+    Response
+        ``time``: the samples t = k·dt [s] of the flight and the straight flight
+        after it (long enough for both horizons); ``rows``: ``{key: ndarray (m, T, 2)}``,
+        δr [m per SI unit of the row's error] of each axis of every row of
+        :data:`ROW_KEYS` in (N1, E1); ``events``: event times [s] (``manoeuvre_start``,
+        ``manoeuvre_end`` when it has manoeuvres, ``end``); ``flight``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`segments`: a manoeuvre that cannot be flown.
     """
     t, rows, events = _row_responses(flight, p, dt, ROW_ERRORS, earth)
     return Response(flight, t, rows, events)
@@ -655,6 +769,22 @@ def worst_signs_peak(E: np.ndarray, mask: np.ndarray):
     """max over sign patterns and masked times of |Σ sᵢ Eᵢ(t)|: (peak, signs, time index).
 
     Exact: every pattern is evaluated (n ≤ 6 axes: at most 32).
+
+    Parameters
+    ----------
+    E : ndarray
+        ``(m, T, 2)``: δr of each of m axes over T times in (N1, E1) [m, or m per unit
+        error], e.g. a row of :attr:`Response.rows`.
+    mask : ndarray of bool
+        ``(T,)``: the times searched.
+
+    Returns
+    -------
+    tuple
+        ``(peak, signs, k)``: the largest horizontal length |Σ sᵢ Eᵢ(t)| [the unit of
+        ``E``], the signs sᵢ (m values ±1.0, the first +1: the global sign is free) and
+        the index k of its time; ``(0.0, (1.0, ...), 0)`` when the mask is empty or E
+        is zero on it.
     """
     return _peaks(E, {"m": mask})["m"]
 
@@ -945,21 +1075,58 @@ COMPARE_DIGITS = 10
 
 
 def comparable(x: float) -> float:
-    """``x`` to :data:`COMPARE_DIGITS` significant digits (what the refinement compares)."""
+    """``x`` to :data:`COMPARE_DIGITS` significant digits (what the refinement compares).
+
+    Parameters
+    ----------
+    x : float
+        A value (a peak [m per SI unit], or any other).
+
+    Returns
+    -------
+    float
+        ``x`` rounded to :data:`COMPARE_DIGITS` significant digits.
+    """
     return float(f"{x:.{COMPARE_DIGITS}g}")
 
 
 def refine_flight(f: Flight, p: Parameters, value, best_value: float, start_top,
                   digits: int = None) -> tuple:
-    """Local search around a flight for the largest ``value(flight)``: each turn
-    angle, then the start time, coordinate-wise, by bounded scalar maximisation
-    (scipy) of the value to ``digits`` (:data:`COMPARE_DIGITS`) digits; a variant that
-    cannot be flown, or starts after the outage, counts 0.
+    """Local search around a flight for the largest ``value(flight)``.
 
-    ``best_value`` is ``value(f)``; ``start_top(flight)`` is the latest start
-    searched. Returns ``(best value, flight)``. Shared by the single-error bounds
-    (one row's peak) and the joint allocation (all rows at once, at
-    ``budget.JOINT_COMPARE_DIGITS``).
+    Each turn angle, then the start time, coordinate-wise, by bounded scalar
+    maximisation (scipy) of the value to ``digits`` (:data:`COMPARE_DIGITS`) digits;
+    a variant that cannot be flown, or starts after the outage, counts 0. A turn's
+    angle is searched within one grid step, |``p.turn_angle``|/:data:`ANGLE_STEPS`,
+    of its own (no more than the largest heading change, no less than a quarter
+    step; a turn in progress within the limits of the rest of the aided turn),
+    to 0.5°; the start within [0, ``start_top``] to 5 s (not for a loss in a turn,
+    which starts at the loss). Shared by the single-error bounds (one row's peak)
+    and the joint allocation (all rows at once, at ``budget.JOINT_COMPARE_DIGITS``).
+
+    Parameters
+    ----------
+    f : Flight
+        The flight to start from (the governing flight of a search).
+    p : Parameters
+        The parameter set (``turn_angle`` [rad], ``outage`` [s], the manoeuvre limits).
+    value : callable
+        ``value(flight) -> float``: the quantity maximised (e.g. a row's peak per unit
+        error [m per SI unit]); a ``ValueError`` it raises counts 0.
+    best_value : float
+        ``value(f)``, in the unit of ``value``.
+    start_top : callable
+        ``start_top(flight) -> float``: the latest start searched [s after the loss
+        of GNSS]; no start search when it is not positive.
+    digits : int
+        Significant digits of the comparisons (default None: :data:`COMPARE_DIGITS`).
+
+    Returns
+    -------
+    tuple
+        ``(best value, flight)``: the largest value found (exact, not rounded; the unit
+        of ``value``) and its flight (``f`` itself when no variant beats it to
+        ``digits`` digits).
     """
     def comparable(x):                  # the module's, to ``digits``
         return float(f"{x:.{digits or COMPARE_DIGITS}g}")
@@ -1034,14 +1201,39 @@ def _speed_at(f: Flight, i: int) -> float:
 
 
 def envelope_bounds(p: Parameters, dt: float = DT, refine: bool = True) -> dict:
-    """``{(key, horizon): RowBound}`` over every flight of :func:`flights`,
-    the governing flight of each refined by :func:`_refine` and evaluated
-    again at :data:`FINE_DT`.
+    """The single-error bound of every row and horizon over the flights of :func:`flights`.
+
+    The governing flight of each is refined by :func:`_refine` and evaluated
+    again at :data:`FINE_DT`. The search runs with δr = 1 and no margin (it
+    depends on the flights and the Earth only); the result is scaled by δr and
+    (1 − margin).
 
     Cached in the process and on disk (:mod:`derivations.common.cache`), keyed
     by the parameters (not the file name) and a hash of the package's
     sources, so the notebooks, the command line and the tests compute it once
     per change.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: the envelope, the Earth, ``delta_r`` [m] and ``margin``
+        (a fraction).
+    dt : float
+        Time step of the search [s] (default :data:`DT`, 2 s).
+    refine : bool
+        Refine each governing flight (default True).
+
+    Returns
+    -------
+    dict
+        ``{(key, horizon): RowBound}`` for every key of :data:`ROW_KEYS` and horizon of
+        :data:`HORIZONS` (``"worst"``, ``"outage"``). A :class:`RowBound`: ``bound``,
+        (1 − margin)·δr / peak per unit, and ``linear_bound``, δr / peak per unit (margin
+        0), in the row's SI unit (gyro drift [rad/s], scale factors [1], misalignments
+        [rad], accelerometer bias [m/s²]); ``peak_per_unit`` [m per SI unit];
+        ``governing``, the flight (None when no flight excites the row: bounds inf,
+        peak 0, signs ()); ``signs``, the worst signs of the row's axes (±1.0, the first +1);
+        ``peak_time`` [s after the loss of GNSS]; ``flights``, how many were searched.
     """
     import dataclasses
     # the search depends on the flight and the Earth only: δr and the margin
@@ -1061,10 +1253,25 @@ _NOT_IN_SEARCH = ("source", "horizon", "allocation_method", "allocation_weights"
 
 
 def without_unread(p: Parameters) -> Parameters:
-    """``p`` with the fields neither the search nor a simulation of its flights reads
-    (the file's name, the horizon, the allocation, the random rows) at their
-    defaults: the key under which their results are cached, so that a change of
-    those fields finds them."""
+    """``p`` with the fields the search and the simulations of its flights do not read at their defaults.
+
+    The fields of :data:`_NOT_IN_SEARCH` (the file's name, the horizon, the allocation,
+    the random rows, the statistic, the reserve, the tests) take their defaults: the
+    key under which their results are cached, so that a change of those fields finds
+    them. Of the ``aided`` section, only the turn in which GNSS may be lost is kept
+    (bank, turn angle, ``flown``, ``loss``; the other fields 0), when there is one
+    (:func:`loss_turn`); else ``aided`` is None.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set.
+
+    Returns
+    -------
+    Parameters
+        The reduced copy (SI units, as ``p``).
+    """
     import dataclasses
     q = dataclasses.replace(p, **{f.name: f.default for f in dataclasses.fields(p)
                                   if f.name in _NOT_IN_SEARCH})
@@ -1137,7 +1344,21 @@ def verification_flights(p: Parameters) -> list:
     the S-turn of two opposite largest turns; a turn followed and preceded by
     the speed change; straight flight; and, when GNSS may be lost in a turn
     (:func:`loss_turn`), the loss halfway through the aided turn's held bank,
-    right and left, and right followed by the largest turn back.
+    right and left, and right followed by the largest turn back. Turns at
+    45°-135° are flown right only, and only below the largest heading change;
+    a flight already listed is not repeated.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (reads :func:`envelope_bounds` of it).
+
+    Returns
+    -------
+    list of tuple
+        ``(Flight, label)`` pairs, the governing flights first (labels
+        ``"governing: <key>, <horizon>"``, ``"single turn"``, ``"S-turn"``,
+        ``"straight"``, ``"loss in a turn"``, ...).
     """
     eb = envelope_bounds(p)
     out = []
@@ -1180,9 +1401,53 @@ def verification_flights(p: Parameters) -> list:
 
 
 def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
-    """The published envelope bound of a row, SI (inf: no flight excites it)."""
+    """The published envelope bound of a row, SI (inf: no flight excites it).
+
+    Parameters
+    ----------
+    key : str
+        The row, a key of :data:`ROW_KEYS` (e.g. ``"gyro.drift"``).
+    p : Parameters
+        The parameter set.
+    horizon : str
+        ``"outage"`` or ``"worst"``; None (default): ``p.horizon``.
+
+    Returns
+    -------
+    float
+        ``(1 − margin)·δr`` over the largest peak per unit error, in the row's SI unit
+        (gyro drift [rad/s], scale factors [1], misalignments [rad], accelerometer bias
+        [m/s²]); inf when no flight excites the row.
+
+    Raises
+    ------
+    KeyError
+        ``key`` not a row of :data:`ROW_KEYS`, or ``horizon`` not one of :data:`HORIZONS`.
+    """
     return envelope_bounds(p)[(key, horizon or p.horizon)].bound
 
 
 def governing_flight(key: str, p: Parameters, horizon: str | None = None) -> Flight | None:
+    """The flight that sets a row's envelope bound (:func:`envelope_bounds`).
+
+    Parameters
+    ----------
+    key : str
+        The row, a key of :data:`ROW_KEYS`.
+    p : Parameters
+        The parameter set.
+    horizon : str
+        ``"outage"`` or ``"worst"``; None (default): ``p.horizon``.
+
+    Returns
+    -------
+    Flight or None
+        The refined governing flight (start [s], speed [m/s], manoeuvres); None when no
+        flight excites the row.
+
+    Raises
+    ------
+    KeyError
+        ``key`` not a row of :data:`ROW_KEYS`, or ``horizon`` not one of :data:`HORIZONS`.
+    """
     return envelope_bounds(p)[(key, horizon or p.horizon)].governing

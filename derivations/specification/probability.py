@@ -1,44 +1,24 @@
 """The unit's requirement in the probability statistic (``requirement.statistic``).
 
-In the probability reading every error of the unit is a random variable: a
-turn-on bias, scale factor or misalignment is a random constant over the
-supplier's population (independent per axis, zero mean, its 1σ the figure);
-the four noise rows are processes (their per-axis σ_r(t) from
-:mod:`derivations.specification.random_rows`); the errors the aided filter
-leaves at the loss (heading, velocity) are random with their 1σ. They are
-independent, so the horizontal position error δr(f, t) of a unit drawn from
-the population, on flight f at time t of the outage, is a zero-mean 2-D
-Gaussian whose covariance is linear in each source's variance:
+Every error is a random variable (a deterministic figure a random constant over the
+supplier's population, its 1σ the figure; the four noise rows processes; the errors left at
+the loss the aided filter's 1σ), so the horizontal error is a zero-mean 2-D Gaussian whose
+covariance is linear in each source's variance σᵢ². The requirement: its radius of the
+reading's probability (``random.probability_reading``: R95 0.95, CEP 0.5;
+``1sigma-per-axis``: the largest axis' σ) stays within L = (1 − margin − reserve)·δr at
+every time of every flight of the envelope — the reserve is spent here, besides the margin.
 
-    C(f, t) = Σᵢ σᵢ² · Σ_{a ∈ i} Eₐ(f, t) Eₐ(f, t)ᵀ  +  Σₖ σₖ² · uₖ(t)² · I
+:func:`radius` (σ₁·g(σ₂/σ₁) of covariances, g tabulated by :func:`radius_factor`; exact:
+:func:`radius_exact`, :func:`radius_factor_exact`, :func:`probability_within`);
+:func:`allocate` (a :class:`ProbabilityAllocation`, "equal" or "weighted", normalised to
+δr = 1), :func:`sigmas` and :func:`single_sigmas` (the allocated and single-error 1σ);
+:func:`comparison` and :func:`json_section` (beside the bound statistic, the CLI JSON); a
+product in this statistic: :func:`product_sigmas`, :func:`radius_of`, :func:`for_verdict`
+(a :class:`ProductReading`). Every limit is a 1σ over the population, SI (m, s, rad, m/s,
+m/s²); the sources are :data:`SOURCES` (the bound budget's eight rows, then its four noise
+rows).
 
-with Eₐ the envelope's per-unit response of axis a (the rows
-:func:`derivations.specification.budget.terms` reads) and uₖ the noise rows'
-per-axis σ per unit figure. The requirement is that the probability of
-|δr| ≤ δr is at least that of ``random.probability_reading`` (R95: 0.95, CEP:
-0.5) at every time of every flight; ``1sigma-per-axis`` reads it as the
-largest axis' σ within δr. The radius of that probability for a Gaussian of
-unequal axes σ₁ ≥ σ₂ is R = σ₁·g(σ₂/σ₁), g computed here exactly (quadrature
-and root finding, :func:`radius_factor_exact`), tabulated for speed
-(:func:`radius_factor`, within 1e-7 of the exact value, tested) — no circular
-approximation.
-
-The allocation is over the variances (the covariance is linear in each σᵢ²).
-The single-error σ of a source is the one at which it alone reaches
-L = (1 − margin − reserve)·δr at its worst flight and time:
-
-* ``equal``: every source at the same fraction λ of its single-error
-  *variance*, λ the largest for which the worst radius over the envelope is L
-  (exact: R scales as √λ);
-* ``weighted``: the declared cost model — tightening figure i by one decade
-  costs wᵢ (``allocation.weights``, relative costs; ``random`` for each of the
-  four noise rows) — minimised, i.e. Σ wᵢ·log σᵢ maximised, subject to the
-  radius ≤ L at every time of every flight (scipy's SLSQP on the worst
-  columns found so far, cutting planes as the bound statistic's linear
-  programme), then scaled so the worst radius is L exactly.
-
-Both end on the searched flights (the enumerated envelope) and the governing
-flight refined as the published bounds are.
+The method in detail: docs/modules/specification_probability.md.
 """
 from __future__ import annotations
 
@@ -76,6 +56,20 @@ def probability_within(R: float, s1: float, s2: float) -> float:
 
     With x = R·sin φ: P = ∫_{-π/2}^{π/2} φ_N(R sin φ / s1)/s1 · erf(R cos φ /(√2 s2))
     · R cos φ dφ (the inner integral over y in closed form); s2 = 0 is the 1-D case.
+
+    Parameters
+    ----------
+    R : float
+        The radius, ≥ 0, in the unit of ``s1`` and ``s2`` (m, or a ratio to δr).
+    s1 : float
+        The σ of the first axis (> 0), same unit.
+    s2 : float
+        The σ of the second axis, same unit; ≤ 0: the 1-D case, erf(R/(√2·s1)).
+
+    Returns
+    -------
+    float
+        The probability [1], in [0, 1].
     """
     from scipy.integrate import quad
     from scipy.special import erf
@@ -90,8 +84,24 @@ def probability_within(R: float, s1: float, s2: float) -> float:
 
 
 def radius_factor_exact(ratio: float, prob: float) -> float:
-    """g: the radius of probability ``prob`` of N(0, diag(1, ratio²)) (0 ≤ ratio ≤ 1),
-    by root finding on :func:`probability_within`."""
+    """g: the radius of probability ``prob`` of N(0, diag(1, ratio²)), by root finding.
+
+    Brent's method on :func:`probability_within`, between the 1-D radius √2·erfinv(prob)
+    (ratio 0) and the circular one √(−2 ln(1 − prob)) (ratio 1).
+
+    Parameters
+    ----------
+    ratio : float
+        σ₂/σ₁ [1], 0 ≤ ratio ≤ 1 (≤ 0 gives the 1-D radius; not checked above 1, where the
+        root is not bracketed and scipy raises ValueError).
+    prob : float
+        The probability [1], 0 < prob < 1.
+
+    Returns
+    -------
+    float
+        g(ratio): the radius per unit σ₁ [1].
+    """
     from scipy.optimize import brentq
     from scipy.special import erfinv
     lo = math.sqrt(2) * float(erfinv(prob))                 # the 1-D radius: ratio = 0
@@ -116,13 +126,46 @@ def _table_values(prob: float):
 
 
 def radius_factor(ratio, prob: float) -> np.ndarray:
-    """g(ratio) from the table (vectorised)."""
+    """g(ratio) from the table (vectorised).
+
+    A cubic spline of :func:`radius_factor_exact` on 201 ratios in [0, 1] (within 1e-7 of the
+    exact value, tested), kept in the process and on disk per probability.
+
+    Parameters
+    ----------
+    ratio : array_like
+        σ₂/σ₁ [1], clipped to [0, 1].
+    prob : float
+        The probability [1], 0 < prob < 1.
+
+    Returns
+    -------
+    np.ndarray
+        g at ``ratio`` (its shape), the radius per unit σ₁ [1].
+    """
     return _table(float(prob))(np.clip(np.asarray(ratio, dtype=float), 0.0, 1.0))
 
 
 def radius(cov: np.ndarray, reading: str) -> np.ndarray:
-    """The radius of the reading's probability for covariances ``cov`` (..., 3) =
-    (C_xx, C_xy, C_yy): σ₁·g(σ₂/σ₁), σ₁ ≥ σ₂ the axes' σ."""
+    """The radius of the reading's probability for covariances ``cov``: σ₁·g(σ₂/σ₁).
+
+    σ₁ ≥ σ₂ the axes' σ (the square roots of the covariance's eigenvalues), g from the
+    table (:func:`radius_factor`).
+
+    Parameters
+    ----------
+    cov : array_like
+        (..., 3): horizontal covariances (C_xx, C_xy, C_yy) of the position error in the
+        level frame (N1, E1), in m² or normalised (per δr²).
+    reading : str
+        The probability reading: "R95" (0.95), "CEP" (0.5) or "1sigma-per-axis" (the largest
+        axis' σ); another raises KeyError.
+
+    Returns
+    -------
+    np.ndarray
+        (...) the radius, in the unit of √cov (m, or a ratio to δr); for "1sigma-per-axis" σ₁.
+    """
     cov = np.asarray(cov, dtype=float)
     a, b, c = cov[..., 0], cov[..., 1], cov[..., 2]
     half = 0.5 * (a + c)
@@ -139,7 +182,22 @@ def radius(cov: np.ndarray, reading: str) -> np.ndarray:
 
 
 def radius_exact(cov, reading: str) -> float:
-    """:func:`radius` of one covariance by quadrature and root finding (no table)."""
+    """:func:`radius` of one covariance by quadrature and root finding (no table).
+
+    Parameters
+    ----------
+    cov : sequence of float
+        One horizontal covariance (C_xx, C_xy, C_yy) of the position error in the level
+        frame (N1, E1), in m² or normalised (per δr²).
+    reading : str
+        The probability reading: "R95" (0.95), "CEP" (0.5) or "1sigma-per-axis" (the largest
+        axis' σ); another raises KeyError.
+
+    Returns
+    -------
+    float
+        The radius, in the unit of √cov (m, or a ratio to δr); for "1sigma-per-axis" σ₁.
+    """
     a, b, c = (float(v) for v in cov)
     half, d = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
     s1, s2 = math.sqrt(max(half + d, 0.0)), math.sqrt(max(half - d, 0.0))
@@ -180,7 +238,27 @@ def _noise_shape(p: Parameters, times: np.ndarray) -> np.ndarray:
 
 
 def columns(items: list, p: Parameters) -> Columns:
-    """The sources' covariances along the flights' terms (``budget.terms``)."""
+    """The sources' covariances along the flights' terms (``budget.terms``).
+
+    Per source and time column, the covariance per unit normalised variance: a
+    deterministic row's Σ over its axes of Êₐ Êₐᵀ, a noise row's n(t)²·I with n(t) its
+    per-axis σ(t) over its largest over the outage (held at t_out beyond it).
+
+    Parameters
+    ----------
+    items : list of budget.Terms
+        The flights' terms (:func:`budget.terms`, :func:`budget.envelope_terms`).
+    p : Parameters
+        The frozen parameter set (SI units): the noise rows' σ(t) (outage, Earth, correlation
+        times) are read.
+
+    Returns
+    -------
+    Columns
+        ``flights`` (the ``items``), ``M`` (12, N, 3): per source in :data:`SOURCES` order the
+        (xx, xy, yy) covariance per unit normalised variance at each of the N columns [1];
+        ``starts`` the first column of each item; ``times`` (N,) [s after the loss of GNSS].
+    """
     blocks, starts, times, s = [], [], [], 0
     for tm in items:
         det = [_outer(tm.E[tm.rows == i]) for i in range(len(BU.KEYS))]
@@ -238,7 +316,42 @@ def _norm(p: Parameters) -> Parameters:
 
 
 def allocate(p: Parameters, method: str | None = None, horizon: str | None = None) -> ProbabilityAllocation:
-    """The probability allocation (cached in the process and on disk)."""
+    """The probability allocation (cached in the process and on disk).
+
+    It depends on the envelope, the margin and the reserve, the probability reading, the
+    reading h, the noise rows' correlation times and the method, not on δr (normalised to
+    δr = 1). The single-error
+    variances on the enumerated flights, then the equal shape (or SLSQP's cost-weighted one),
+    the governing flight refined (:func:`envelope.refine_flight`) and evaluated at
+    :data:`envelope.FINE_DT`, the variances scaled so the worst radius is L.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    ProbabilityAllocation
+        ``method``, ``reading``; ``limit`` = L/δr = 1 − margin − reserve [1]; ``y`` and
+        ``y_single`` (12 each, :data:`SOURCES` order): each source's normalised variance
+        (σᵢ·``peak_unit``ᵢ/δr)² [1], allocated and alone at L; ``worst``, the worst radius over
+        the searched flights per δr (= limit) [1]; ``governing`` (envelope.Flight) and
+        ``governing_time`` [s after the loss of GNSS] of the worst radius; ``axes`` (σ₁, σ₂)
+        there per δr [1]; ``flights`` (searched), ``rounds`` (SLSQP rounds; 1 for "equal");
+        ``peak_unit`` (12) each source's normaliser [m per SI unit of the figure]:
+        σ_SI = √y·δr/peak_unit.
+
+    Raises
+    ------
+    ParameterError
+        When ``method`` is neither "equal" nor "weighted", or it is "weighted" and the
+        parameter set has no ``allocation.weights`` (:func:`budget.weights`).
+    """
     method = method or p.allocation_method
     BU.weights(p, method)
     norm = _norm(p)
@@ -351,7 +464,33 @@ def _weighted(cols, y0, y_single, live, L, reading, costs):
 # --------------------------------------------------------------------------
 
 def sigmas(p: Parameters, method: str | None = None, horizon: str | None = None) -> dict:
-    """The allocated 1σ of every source, SI (the probability statistic's limits)."""
+    """The allocated 1σ of every source, SI (the probability statistic's limits).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        "equal" or "weighted"; None: ``p.allocation_method``.
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    dict
+        ``{key: σ}`` for every source of :data:`SOURCES`, a 1σ over the population, SI:
+        ``gyro.drift`` [rad/s], ``gyro.scale_factor`` and ``accel.scale_factor`` [1],
+        ``gyro.misalignment`` and ``accel.misalignment`` [rad], ``accel.bias`` [m/s²],
+        ``initial.heading`` [rad], ``initial.velocity`` [m/s], ``gyro.arw`` [rad/√s],
+        ``gyro.bias_instability`` [rad/s], ``accel.vrw`` [m/s/√s], ``accel.bias_instability``
+        [m/s²]; inf for a source no flight excites.
+
+    Raises
+    ------
+    ParameterError
+        When ``method`` is neither "equal" nor "weighted", or it is "weighted" and the
+        parameter set has no ``allocation.weights`` (:func:`budget.weights`).
+    """
     a = allocate(p, method, horizon)
     out = {}
     for i, k in enumerate(SOURCES):
@@ -361,20 +500,69 @@ def sigmas(p: Parameters, method: str | None = None, horizon: str | None = None)
 
 
 def single_sigmas(p: Parameters, horizon: str | None = None) -> dict:
-    """Each source's single-error 1σ (alone at (1 − m − reserve)·δr), SI."""
+    """Each source's single-error 1σ (alone at (1 − m − reserve)·δr), SI.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    dict
+        ``{key: σ}`` for every source of :data:`SOURCES`, a 1σ over the population, SI:
+        ``gyro.drift`` [rad/s], ``gyro.scale_factor`` and ``accel.scale_factor`` [1],
+        ``gyro.misalignment`` and ``accel.misalignment`` [rad], ``accel.bias`` [m/s²],
+        ``initial.heading`` [rad], ``initial.velocity`` [m/s], ``gyro.arw`` [rad/√s],
+        ``gyro.bias_instability`` [rad/s], ``accel.vrw`` [m/s/√s], ``accel.bias_instability``
+        [m/s²]; inf for a source no flight excites.
+    """
     a = allocate(p, "equal", horizon)
     return {k: (math.sqrt(a.y_single[i]) * p.delta_r / a.peak_unit[i] if a.peak_unit[i] > 0
                 else math.inf) for i, k in enumerate(SOURCES)}
 
 
 def display(key: str, value: float) -> str:
+    """A source's SI value as a display string.
+
+    Parameters
+    ----------
+    key : str
+        A source of :data:`SOURCES`.
+    value : float
+        Its value, SI (units as :func:`sigmas`).
+
+    Returns
+    -------
+    str
+        A noise row in its datasheet unit (:func:`random_rows.display`: °/√h, °/h, m/s/√h,
+        µg), another in its display unit (:func:`spec.display`: °/h, ppm, ″, m/s² and µg, °,
+        m/s; "not limited by the envelope" when infinite).
+    """
     return RR.display(key, value) if key in BU.RANDOM_KEYS else spec.display(key, value)
 
 
 def comparison(p: Parameters):
-    """The limits in both statistics side by side (display strings): the bound
-    statistic's equal allocation (the current one), the probability statistic's
-    equal and cost-weighted ones, per source."""
+    """The limits in both statistics side by side (display strings).
+
+    The bound statistic's equal allocation (the current one), the probability
+    statistic's equal and cost-weighted ones, per source.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``figure`` (one row per source of :data:`SOURCES`); columns ``bound
+        statistic (maximum / 1σ noise)`` (:func:`budget.bounds`, "equal"), ``probability, equal
+        (1σ)`` and, when the parameter set has ``allocation.weights``, ``probability,
+        cost-weighted (1σ)``.
+    """
     import pandas as pd
     bound = BU.bounds(p, "equal")
     eq, wt = sigmas(p, "equal"), sigmas(p, "weighted") if p.allocation_weights else None
@@ -391,7 +579,24 @@ def comparison(p: Parameters):
 
 
 def json_section(p: Parameters) -> dict:
-    """The CLI JSON's ``budget.probability``: both allocations in the probability statistic."""
+    """The CLI JSON's ``budget.probability``: both allocations in the probability statistic.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    dict
+        ``statistic`` ("probability"), ``reading``, ``probability`` (0.95, 0.5 or None),
+        ``limit_ratio`` (1 − margin − reserve), ``margin``, ``reserve`` [1], ``rule`` (in
+        words), ``allocations``: per method ("equal", and "weighted" when the parameter set has
+        ``allocation.weights``) ``worst_ratio`` (the worst radius per δr) [1],
+        ``governing_flight`` (words), ``governing_time_s`` [s], ``axes_ratio`` ([σ₁, σ₂] per
+        δr) [1], ``flights``, ``rounds``, ``sigma`` ({key: 1σ SI or None}, units as
+        :func:`sigmas`), ``sigma_display`` and ``sigma_fraction`` (σ over its single-error σ) [1].
+    """
     out = {"statistic": "probability", "reading": p.random_reading,
            "probability": PROBABILITY[p.random_reading],
            "limit_ratio": 1.0 - p.margin - p.reserve, "margin": p.margin, "reserve": p.reserve,
@@ -454,10 +659,28 @@ def _all_columns(norm: Parameters, h: str) -> Columns:
 
 
 def product_sigmas(v, p: Parameters) -> tuple[dict, dict, tuple]:
-    """The 1σ of every source of a bound verdict's figures (``verdict.Verdict``):
-    ``({key: σ SI}, {key: how}, beyond)``. A turn-on bias and the errors at the loss
-    are the aided filter's residual 1σ; a Gauss–Markov row its σ = 1.076·B; any other
-    figure its value, read by its statistic (:data:`AS_SIGMA`)."""
+    """The 1σ of every source of a bound verdict's figures (``verdict.Verdict``).
+
+    A turn-on bias and the errors at the loss are the aided filter's residual 1σ;
+    a Gauss–Markov row its σ = 1.076·B; any other figure its value, read by its
+    statistic (:data:`AS_SIGMA`); a figure beyond the linear model
+    (:func:`verdict.model_edge`) is taken at its edge.
+
+    Parameters
+    ----------
+    v : verdict.Verdict
+        A product's bound verdict: its ``judged`` figures and its ``achieved`` state at the
+        loss (None: no aided phase, the errors at the loss zero).
+    p : Parameters
+        The frozen parameter set (SI units): the linear model's edges (outage, gravity).
+
+    Returns
+    -------
+    tuple
+        ``(sig, how, beyond)``: ``sig`` ``{key: σ}`` for every source of :data:`SOURCES`, SI
+        (units as :func:`sigmas`; 0 for a figure not given or not used); ``how`` ``{key:
+        words}``, how each σ given was taken; ``beyond`` the keys taken at the model's edge.
+    """
     from . import filter_figures as FF
     from . import verdict as V
     ach = v.achieved
@@ -486,9 +709,28 @@ def product_sigmas(v, p: Parameters) -> tuple[dict, dict, tuple]:
 
 
 def radius_of(sig: dict, p: Parameters, horizon: str | None = None):
-    """The worst radius of the reading's probability over the searched flights for the
-    1σ ``sig`` ({source: SI}): ``(ratio to δr, flight, time [s], shares)``, the shares
-    each source's part of the covariance's trace there, largest first."""
+    """The worst radius of the reading's probability over the searched flights for the 1σ ``sig``.
+
+    Over the enumerated flights of the envelope (:func:`budget.envelope_terms`, at the search
+    step :data:`envelope.DT`; no refinement) and ``p.random_reading``.
+
+    Parameters
+    ----------
+    sig : dict
+        ``{source: 1σ}``, SI (units as :func:`sigmas`); a source left out, or not finite,
+        counts as zero.
+    p : Parameters
+        The frozen parameter set (SI units).
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+
+    Returns
+    -------
+    tuple
+        ``(ratio, flight, time, shares)``: the worst radius per δr [1], the envelope.Flight and
+        the time [s after the loss of GNSS] of it, and ``shares`` ((key, share [1]), ...), each
+        source's part of the covariance's trace there, largest first.
+    """
     h = horizon or p.horizon
     norm = _norm(p)
     peak = _peak_unit(norm, h)
@@ -505,7 +747,25 @@ def radius_of(sig: dict, p: Parameters, horizon: str | None = None):
 
 
 def for_verdict(v, p: Parameters) -> ProductReading:
-    """A bound verdict's product (``verdict.Verdict``) in the probability statistic."""
+    """A bound verdict's product (``verdict.Verdict``) in the probability statistic.
+
+    Parameters
+    ----------
+    v : verdict.Verdict
+        A product's bound verdict (:func:`product_sigmas` reads its figures).
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    ProductReading
+        ``name``; ``sigmas`` ((key, σ SI), ...) of every source (units as :func:`sigmas`),
+        ``how`` ((key, words), ...), ``missing`` (rows the verdict needs and the datasheet does
+        not give, at 0) and ``beyond`` (rows taken at the model's edge); ``ratio`` the worst
+        radius per δr [1], ``governing`` (envelope.Flight) and ``time`` [s] of it; ``limit``
+        = 1 − margin − reserve [1]; ``reading``; ``shares`` ((key, share [1]), ..., largest
+        first); ``meets`` True, False or None (cannot say).
+    """
     sig, how, beyond = product_sigmas(v, p)
     ratio, flight, t, shares = radius_of(sig, p)
     return ProductReading(v.name, tuple(sig.items()), tuple(how.items()), tuple(v.missing), beyond,

@@ -1,54 +1,23 @@
 """Does my IMU meet it? The unit's verdict in the budget's own joint model.
 
-The specification's system requirement (:mod:`derivations.specification.budget`)
-is one inequality: on every flight of the envelope, at every time of the
-reading's window, the deterministic errors with their jointly worst signs plus
-k·σ of the random errors at the reading's probability stay within (1 − m)·δr.
-This module flies a product's figures (or typed ones) through exactly that
-inequality, with nothing of its own:
+:func:`for_product` (a product of the products file) and :func:`for_figures` (typed figures)
+return a :class:`Verdict`: :func:`judge` flies the figures through the specification's one
+inequality (:mod:`derivations.specification.budget`): on every flight of the envelope, at
+every time of the reading's window, the deterministic errors at their jointly worst signs plus
+k·σ of the random errors stay within (1 − m)·δr. :func:`joint` gives the peak, governing flight
+and shares (:class:`Joint`), :func:`classify` reads a figure (:class:`Judged`), :func:`achieved`
+the aided filter's state at the loss (:class:`Achieved`); :func:`sentence`, :func:`figure_rows`,
+:func:`scenario_rows`, :func:`as_json`, :func:`plot`, :func:`matrix` show the verdicts.
 
-* the deterministic part: the figures vᵢ (SI, every axis at ±vᵢ) scale the
-  budget's normalised terms, cₐ(f, t) = Êₐ(f, t)·Pᵢ·vᵢ = Eₐ(f, t)·vᵢ [m]
-  (:func:`budget.terms`, the reading's window), and the worst joint signs give
-  D(f, t) = max over u of Σₐ |cₐ·u| (:func:`budget.support`, exact), over every
-  flight of :func:`envelope.flights` at once (:class:`budget.Batch`);
-* the random part: k·σ(t), σ(t) = √(Σⱼ (vⱼ·σ_j,unit(t))²) (random_rows'
-  derived variances, the reading's k), held at t_out beyond the outage as the
-  budget holds it; |d + n| ≤ |d| + |n| adds it to the radius;
-* the peak ratio max (D + kσ)/δr, the governing flight and time, the earliest
-  time δr is reached on any flight, and each contributor's share at the peak
-  (a deterministic row: Σ over its axes of |cₐ·u*| at the worst direction u*;
-  the random rows: kσ split by their variance fractions).
+Figures are SI; a deterministic figure is a maximum (every axis at ±v), a random one a 1σ read
+at the k of ``random_reading``. Like with like: a figure is compared with the limit of its
+kind: a turn-on bias is not the in-run bias the rows limit (*not comparable*, or its residual
+at the loss when an aided phase is declared), an Allan minimum B enters as its Gauss–Markov σ,
+and a figure of another statistic is used as published, with a caveat. A unit meets when its
+peak ratio is at most 1 − m; with figures missing it fails if it fails with them at zero, else
+the verdict is *cannot say*. Nothing here prints; every number is finite.
 
-The verdict (:func:`judge`). A unit **meets** when its peak ratio is at most
-1 − m, the rule the specification's own limits are held to; it **fails**
-above. Every part of the sum grows with every figure (the support function and
-the RSS are monotone), so:
-
-* nothing missing: meets or fails;
-* figures missing (not published, or published as a quantity the requirement
-  does not limit): with them at zero the unit already fails → *fails*; else
-  the verdict is *cannot say* (``meets`` None), and it is given twice, with the
-  missing figures at zero and at their allocated (shall-) values, neither called
-  the prediction. "Meets on condition" when both meet: the unit meets if its
-  unpublished figures meet their requirements.
-
-Like with like (:func:`classify`). A turn-on-to-turn-on repeatability or an
-initial tolerance of a bias is estimated by the aided filter before the loss of
-GNSS: it is not the bias left during the outage the drift and bias rows limit,
-and counts as missing (*not comparable*). A figure of another statistic than
-the requirement's (a 1σ or typical figure against a maximum; a typical figure
-against a one-sigma process) is used as published, and said so.
-
-Beyond the small-error model (:data:`limits.MAX_SMALL_ANGLE`,
-:data:`limits.MAX_SMALL_RATIO`): a figure that alone leaves the linear model
-(a drift turning the attitude by more than the small angle within the outage,
-a misalignment, a tilt or a scale factor beyond it) has no linear prediction;
-the peak is then evaluated with those figures at the model's edge, and shown as
-"beyond the linear model (> N km)": the linear model's largest answer, not a
-distance.
-
-Nothing here prints; every number is finite.
+The method in detail: docs/modules/specification_verdict.md.
 """
 from __future__ import annotations
 
@@ -106,11 +75,50 @@ class Judged:
 
     @property
     def used_value(self) -> float | None:
+        """The value the verdict uses [SI]: ``model_value``, else the figure (None: not used)."""
         return (self.model_value if self.model_value is not None else self.value) if self.used else None
 
 
 def classify(key: str, value: float | None, kind: str = "", statistic: str = "") -> Judged:
-    """Whether a figure is the quantity its row limits, and in which statistic."""
+    """Whether a figure is the quantity its row limits, and in which statistic.
+
+    Like with like: a turn-on-to-turn-on repeatability or an initial tolerance
+    (:data:`TURN_ON_KINDS`) on a bias row is not the in-run bias the row limits: it is
+    returned not used (*not comparable*). A figure of another statistic than the requirement's
+    (:data:`REQUIRED_STATISTIC`: a maximum for a deterministic row, 1σ for a random one) is used
+    as published, the caveat in ``why``. An Allan-minimum bias instability B
+    (``filter_figures.IN_RUN``) on a bias-instability row is used as the Gauss–Markov σ = (c/p)·B
+    the row limits (``model_value``, issue 36).
+
+    Parameters
+    ----------
+    key : str
+        The row, one of :data:`ALL_KEYS` (deterministic ``spec.ROW_KEYS`` or random
+        ``random_rows.ROW_KEYS``).
+    value : float or None
+        The figure as published, in the row's SI unit (``gyro.drift`` [rad/s], ``accel.bias``
+        [m/s²], scale factors [1], misalignments [rad], ``gyro.arw`` [rad/√s], ``accel.vrw``
+        [m/s/√s], bias instabilities [rad/s] or [m/s²]); None: not published.
+    kind : str, optional
+        The datasheet's kind of figure (``products.KINDS``); "" for a typed figure.
+    statistic : str, optional
+        The datasheet's statistic, one of ``products.STATISTICS`` ("1 sigma", "typical",
+        "maximum", "limit", "not stated"); "" for a typed figure (no caveat).
+
+    Returns
+    -------
+    Judged
+        ``key``; ``value`` [SI] as published (None: not published); ``kind`` and ``statistic``
+        as given ("" when not published); ``used``: whether it enters the verdict as the row's
+        figure; ``why``: plain words ("not published", why not comparable, or the statistic
+        caveat; "" when none); ``model_value`` [SI]: the Gauss–Markov σ (1σ) of an Allan minimum,
+        else None; ``model_note``: how it follows from the figure.
+
+    Raises
+    ------
+    KeyError
+        A ``statistic`` outside ``products.STATISTICS`` on a deterministic row.
+    """
     if value is None:
         return Judged(key, None, "", "", False, "not published")
     if key in BIAS_ROWS and kind in TURN_ON_KINDS:
@@ -169,9 +177,35 @@ TYPED_KINDS = {"gyro.arw": ("random walk", "1 sigma"), "accel.vrw": ("random wal
 
 
 def achieved(figures: dict, p: Parameters, name: str = "IMU") -> Achieved | None:
-    """The :class:`Achieved` state of ``figures`` ({row: products.Figure} of a product,
-    or {row: SI} typed: then only the random figures enter the filter, a typed bias
-    being the in-run bias the row limits); None when the file declares no aided phase."""
+    """The state the aided filter leaves at the loss of GNSS for one unit's figures.
+
+    The covariance analysis of :mod:`derivations.specification.aided` over the parameter file's
+    ``aided`` phase, the figures entered as :mod:`filter_figures` states them
+    (``filter_figures.convert``); cached on disk per unit.
+
+    Parameters
+    ----------
+    figures : dict
+        {row: ``products.Figure``} of a product (SI values with their kind and statistic; with
+        at least one ``Figure``, (SI, kind, statistic) tuples may stand beside them, as
+        :func:`for_product` passes), or {row: SI value} typed: then only the random rows of
+        :data:`TYPED_KINDS` enter the filter (a typed bias instability as the Gauss–Markov σ,
+        1σ; a zero or None figure left out), a typed bias being the in-run bias the row limits.
+    p : Parameters
+        The parameter set: its ``aided`` phase is flown, its ``random_reading`` gives k.
+    name : str, optional
+        The unit's name in the filter's IMU model.
+
+    Returns
+    -------
+    Achieved or None
+        None when the file declares no aided phase. Else ``values``: k·σ of the residual at the
+        loss of ``initial.heading`` [rad], ``initial.velocity`` [m/s] (the larger horizontal axis,
+        N or E), ``gyro.drift`` [rad/s] and ``accel.bias`` [m/s²] (the largest axis of each
+        turn-on bias's estimate); ``sigma``: the residuals' 1σ, same keys and units; ``k``: the
+        reading's factor (``random_rows.k_factor``); ``loss`` [s] from the start of aiding;
+        ``typed`` = ().
+    """
     if p.aided is None:
         return None
     from . import aided as AD
@@ -214,7 +248,27 @@ def _estimated(judged: Judged, ach: Achieved | None) -> Judged:
 # --------------------------------------------------------------------------
 
 def model_edge(key: str, p: Parameters) -> float:
-    """The largest figure of row ``key`` (SI) the linear model holds for (inf: no limit)."""
+    """The largest figure of row ``key`` the linear (small-error) model holds for.
+
+    With a = ``limits.MAX_SMALL_ANGLE`` [rad] and r = ``limits.MAX_SMALL_RATIO`` [1]: a drift or
+    a gyro Gauss–Markov σ turning the attitude by a within the outage (a/t_out), a misalignment
+    a, an accelerometer bias or Gauss–Markov σ tilting by a (a·g), a scale factor r, an angle
+    random walk whose 1σ attitude at the outage time is a (a/√t_out).
+
+    Parameters
+    ----------
+    key : str
+        The row (:data:`ALL_KEYS` or :data:`INITIAL_KEYS`).
+    p : Parameters
+        The parameter set: its ``outage`` t_out [s] and ``gravity`` g [m/s²] are read.
+
+    Returns
+    -------
+    float
+        The edge in the row's SI unit ([rad/s], [rad], [m/s²], [1], [rad/√s]); inf for a row the
+        model puts no such limit on (``accel.vrw``, ``initial.heading``, ``initial.velocity``,
+        any other key).
+    """
     a, r = limits.MAX_SMALL_ANGLE, limits.MAX_SMALL_RATIO
     return {"gyro.drift": a / p.outage, "gyro.misalignment": a, "accel.misalignment": a,
             "accel.bias": a * p.gravity, "gyro.scale_factor": r, "accel.scale_factor": r,
@@ -230,7 +284,7 @@ def model_edge(key: str, p: Parameters) -> float:
 class Joint:
     """The unit's joint worst case over the envelope for one set of figures (SI)."""
 
-    figures: tuple               # (key, SI) of every row, ALL_KEYS order (0: absent)
+    figures: tuple               # (key, SI) of every row, ALL_KEYS + INITIAL_KEYS order (0: absent)
     peak: float                  # max over flights and times of D + kσ [m]
     deterministic: float         # D at the peak [m]
     random: float                # kσ at the peak [m]
@@ -243,10 +297,12 @@ class Joint:
     flights: int                 # flights searched
 
     def share(self, key: str) -> float:
+        """Row ``key``'s share of the peak (a fraction, 0 to 1)."""
         return dict(self.shares)[key]
 
     @property
     def dominant(self) -> str | None:
+        """The row of the largest share (None: no error at all)."""
         s = dict(self.shares)
         return max(s, key=s.get) if self.peak > 0 else None
 
@@ -271,10 +327,45 @@ def _random_radius(p: Parameters, rand: dict, times: np.ndarray) -> np.ndarray:
 
 
 def joint(p: Parameters, figures: dict, horizon: str | None = None, dt: float = E.DT) -> Joint:
-    """The joint worst case of ``figures`` ({key: SI or None/0}) over the envelope
-    (cached in the process and on disk per parameter set and figures). The errors
-    left at the loss (``initial.heading`` [rad], ``initial.velocity`` [m/s]) are
-    figures too: zero when not given (a perfect state at the loss)."""
+    """The joint worst case of a unit's figures over the envelope.
+
+    On every flight of :func:`envelope.flights` at once (:class:`budget.Batch`), at every time
+    of the reading's window: the deterministic figures at their jointly worst signs, D(f, t)
+    (exact, :func:`budget.support`), plus k·σ(t) of the random figures (their RSS, held at
+    t_out beyond the outage); the peak, where it is, and each row's share there. Cached in the
+    process and on disk per parameter set and figures.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (δr [m], outage, envelope, ``random_reading`` for k).
+    figures : dict
+        {key: SI value or None/0} of the rows of :data:`ALL_KEYS` and :data:`INITIAL_KEYS`:
+        deterministic rows a maximum per axis (every axis at ±v): ``gyro.drift`` [rad/s],
+        ``accel.bias`` [m/s²], scale factors [1], misalignments [rad]; random rows 1σ:
+        ``gyro.arw`` [rad/√s], ``accel.vrw`` [m/s/√s], ``gyro.bias_instability`` [rad/s] and
+        ``accel.bias_instability`` [m/s²] (Gauss–Markov σ); the errors left at the loss,
+        ``initial.heading`` [rad] and ``initial.velocity`` [m/s]. A row not given, None or 0 is
+        absent (the initial rows: a perfect state at the loss); other keys are ignored.
+    horizon : str or None, optional
+        The reading's window: "worst" (the paper's: manoeuvre rows up to their Schuler peak) or
+        "outage" (every error within the outage); None: ``p.horizon``.
+    dt : float, optional
+        The flights' sampling step [s] (default ``envelope.DT``, 2 s).
+
+    Returns
+    -------
+    Joint
+        ``figures``: ((key, SI), ...) flown, :data:`ALL_KEYS` + :data:`INITIAL_KEYS` order (0:
+        absent); ``peak`` [m]: max over flights and times of D + kσ; ``deterministic`` D [m] and
+        ``random`` kσ [m] at the peak; ``flight``: the ``envelope.Flight`` of the peak (the first
+        of ties; None when there is no error at all) and ``time`` [s] after the loss; ``shares``:
+        ((key, fraction of the peak), ...) of every row (a deterministic row: Σ over its axes of
+        |cₐ·u*| at the worst direction u*; the random rows: kσ split by their variance fractions;
+        together 1); ``first_reach`` [s]: the earliest time D + kσ ≥ δr on any flight (None:
+        never) and ``first_flight`` its flight; ``series``: the governing flight's (t [s], D [m],
+        kσ [m], {key: contribution [m]}); ``flights``: the number of flights searched.
+    """
     h = horizon or p.horizon
     figs = tuple((k, float(figures.get(k) or 0.0)) for k in ALL_KEYS + INITIAL_KEYS)
     return _joint_disk(_norm(p), figs, h, float(dt))
@@ -349,10 +440,12 @@ class Scenario:
 
     @property
     def ratio(self) -> float:
+        """The peak over δr [1]."""
         return self.joint.peak / self.p.delta_r
 
     @property
     def meets(self) -> bool:
+        """The peak ratio is at most 1 − m (to 1e-9)."""
         return self.ratio <= 1.0 - self.p.margin + 1e-9
 
     @property
@@ -363,6 +456,10 @@ class Scenario:
 
 @dataclass(frozen=True)
 class Verdict:
+    """The verdict of one unit (:func:`judge`): its figures judged, their limits and statuses,
+    the scenarios flown and meets (True, False, or None: cannot say).
+    """
+
     name: str
     judged: dict                 # key -> Judged
     allocated: dict              # key -> SI shall-value
@@ -375,6 +472,7 @@ class Verdict:
 
     @property
     def word(self) -> str:
+        """The verdict's word: "meets", "fails" or "cannot say"."""
         return MEETS if self.meets is True else FAILS if self.meets is False else CANNOT_SAY
 
     @property
@@ -389,10 +487,12 @@ class Verdict:
 
     @property
     def caveats(self) -> list:
+        """[(key, why)] of the figures used with a caveat (their statistic, a conversion)."""
         return [(k, j.why) for k, j in self.judged.items() if j.used and j.why]
 
     @property
     def not_comparable(self) -> list:
+        """[(key, why)] of the figures published but not used (not comparable)."""
         return [(k, j.why) for k, j in self.judged.items() if j.value is not None and not j.used]
 
 
@@ -410,9 +510,47 @@ def _clip(p, figures: dict) -> tuple[dict, tuple]:
 
 def judge(judged: dict, p: Parameters, name: str = "figures", allocated: dict | None = None,
           horizon: str | None = None, ach: Achieved | None = None) -> Verdict:
-    """The verdict of the figures ``judged`` ({key: :class:`Judged`}, every row), the
-    outage started from the achieved state ``ach`` (the errors at the loss at
-    their k·σ; a turn-on bias at its residual), or from a perfect one (None)."""
+    """The verdict of a unit's judged figures in the joint model.
+
+    A unit meets when its peak ratio max (D + kσ)/δr is at most 1 − m (to 1e-9), and fails
+    above. With figures missing it fails if it fails with them at zero, else the verdict is
+    *cannot say*, given with them at zero and at their allocated values. A figure beyond the
+    linear model (:func:`model_edge`) is flown at the model's edge: the unit then fails if it
+    fails there, else cannot say. A turn-on bias figure is read at its residual at the loss
+    when ``ach`` gives one.
+
+    Parameters
+    ----------
+    judged : dict
+        {key: :class:`Judged`} of the rows of :data:`ALL_KEYS` (:func:`classify`); a row not in
+        it is not published.
+    p : Parameters
+        The parameter set (δr [m], margin m [1], reading, envelope).
+    name : str, optional
+        The unit's name in the verdict.
+    allocated : dict or None, optional
+        {key: SI shall-value} of every row of :data:`ALL_KEYS` and :data:`INITIAL_KEYS` (a
+        deterministic row's limit a maximum, a random row's a 1σ; inf: not limited, no figure
+        needed); None: the joint allocation :func:`budget.bounds` of ``p``'s method at
+        ``horizon``.
+    horizon : str or None, optional
+        The reading's window, "worst" or "outage" (see :func:`joint`); None: ``p.horizon``.
+    ach : Achieved or None, optional
+        The state the aided filter leaves at the loss (:func:`achieved`): the outage starts from
+        its errors at k·σ (``initial.heading`` [rad], ``initial.velocity`` [m/s]; both keys
+        needed), a turn-on bias at its residual; None: a perfect state at the loss.
+
+    Returns
+    -------
+    Verdict
+        ``name``; ``judged`` {key: Judged} of every row (a turn-on bias as the filter sees it);
+        ``allocated`` {key: SI}; ``status`` {key: "met", "not met", "not published" or "not
+        comparable"}: each figure used [SI] against its allocated limit, the initial rows
+        included ("not published" without ``ach``); ``missing``: the rows the envelope limits
+        whose figure is not used; ``scenarios``: (published,), (missing at zero,) or (missing at
+        zero, missing at the allocated values), each a :class:`Scenario`; ``meets``: True, False
+        or None (cannot say); ``p``; ``achieved`` (``ach``).
+    """
     h = horizon or p.horizon
     if allocated is None:
         allocated = BU.bounds(p, None, h)
@@ -454,8 +592,33 @@ def _needed(key: str, allocated: dict) -> bool:
 
 def for_product(product, p: Parameters, overrides: dict | None = None,
                 horizon: str | None = None) -> Verdict:
-    """The verdict of a :class:`derivations.specification.products.Product`,
-    figures optionally overridden by typed ones ({key: SI})."""
+    """The verdict of a product of the products file, figures optionally overridden.
+
+    Each published figure is read like with like (:func:`classify`); a typed override
+    replaces the product's figure of its row and is used as given. The aided filter
+    (:func:`achieved`, when the file declares an aided phase) reads the product's figures and the
+    typed random ones; typed errors at the loss replace its state there.
+
+    Parameters
+    ----------
+    product : products.Product
+        A product of :func:`derivations.specification.products.load`: ``figures`` {row:
+        ``products.Figure``}, SI values as published with their kind and statistic.
+    p : Parameters
+        The parameter set.
+    overrides : dict or None, optional
+        {key: SI value} typed figures, in the units of :func:`joint`'s ``figures`` (a typed bias
+        instability is the Gauss–Markov σ, 1σ); ``initial.heading`` [rad] and
+        ``initial.velocity`` [m/s] set the errors at the loss (without an aided phase, type
+        both). A row of :data:`ALL_KEYS` typed None is not published.
+    horizon : str or None, optional
+        The reading's window, "worst" or "outage" (see :func:`joint`); None: ``p.horizon``.
+
+    Returns
+    -------
+    Verdict
+        The :func:`judge` verdict, named after the product.
+    """
     judged = {}
     overrides = dict(overrides or {})
     typed_start = {k: overrides.pop(k) for k in INITIAL_KEYS if overrides.get(k) is not None}
@@ -482,9 +645,30 @@ def _with_typed(ach: Achieved | None, typed: dict) -> Achieved | None:
 
 def for_figures(figures: dict, p: Parameters, name: str = "typed figures",
                 horizon: str | None = None) -> Verdict:
-    """The verdict of typed figures ({key: SI}); rows not typed are not published. The
-    errors at the loss are the covariance analysis' for the typed random figures,
-    unless typed too (``initial.heading`` [rad], ``initial.velocity`` [m/s])."""
+    """The verdict of typed figures; rows not typed are not published.
+
+    The figures are used as given (no kind, no statistic caveat). The errors at the loss are
+    the covariance analysis' (:func:`achieved`) for the typed random figures, unless typed too.
+
+    Parameters
+    ----------
+    figures : dict
+        {key: SI value or None} of rows of :data:`ALL_KEYS`, in the units of :func:`joint`'s
+        ``figures`` (deterministic rows a maximum, random rows 1σ, a bias instability the
+        Gauss–Markov σ); ``initial.heading`` [rad] and ``initial.velocity`` [m/s] typed set the
+        errors at the loss (without an aided phase, type both). Other keys are ignored.
+    p : Parameters
+        The parameter set.
+    name : str, optional
+        The unit's name in the verdict.
+    horizon : str or None, optional
+        The reading's window, "worst" or "outage" (see :func:`joint`); None: ``p.horizon``.
+
+    Returns
+    -------
+    Verdict
+        The :func:`judge` verdict.
+    """
     typed = {k: figures[k] for k in INITIAL_KEYS if figures.get(k) is not None}
     ach = _with_typed(achieved({k: v for k, v in figures.items() if k in ALL_KEYS}, p, name), typed)
     return judge({k: classify(k, figures.get(k)) for k in ALL_KEYS}, p, name, horizon=horizon, ach=ach)
@@ -495,7 +679,22 @@ def for_figures(figures: dict, p: Parameters, name: str = "typed figures",
 # --------------------------------------------------------------------------
 
 def number(v: float) -> str:
-    """Three significant digits, never in e-notation (72,000; 0.0314)."""
+    """A number for a reader, never in e-notation (72,000; 0.0314).
+
+    Three significant digits below 1000 (trailing zeros dropped: 0.03); from 1000 to below
+    10^7 the whole number, rounded, with thousands separators (72,345); from 10^7 three
+    significant digits as "1.00 × 10^12" (a typed figure far beyond any unit).
+
+    Parameters
+    ----------
+    v : float
+        The number, finite, of either sign.
+
+    Returns
+    -------
+    str
+        The number as text ("0" for zero).
+    """
     if v == 0:
         return "0"
     e = int(math.floor(math.log10(abs(v))))
@@ -507,36 +706,122 @@ def number(v: float) -> str:
 
 
 def length(metres: float) -> str:
-    """A distance: metres below 1 km, else km, three significant digits."""
+    """A distance for a reader: metres below 1 km, else km (digits of :func:`number`).
+
+    Parameters
+    ----------
+    metres : float
+        The distance [m], finite.
+
+    Returns
+    -------
+    str
+        For example "168 m" or "42.9 km".
+    """
     return f"{number(metres)} m" if metres < 1e3 else f"{number(metres / 1e3)} km"
 
 
 def peak_text(s: Scenario) -> str:
-    """The peak of a scenario for a reader: a distance, or beyond the linear model."""
+    """The peak of a scenario for a reader: a distance, or beyond the linear model.
+
+    Parameters
+    ----------
+    s : Scenario
+        One evaluation of the joint model.
+
+    Returns
+    -------
+    str
+        The peak |δp| as a distance (:func:`length`), or, when a figure is at the model's edge,
+        "beyond the linear model (> 42.9 km)": the linear model's largest answer, not a
+        distance.
+    """
     if s.exact:
         return length(s.joint.peak)
     return f"beyond the linear model (> {length(s.joint.peak)})"
 
 
 def ratio_text(s: Scenario) -> str:
+    """The peak ratio of a scenario for a reader.
+
+    Parameters
+    ----------
+    s : Scenario
+        One evaluation of the joint model.
+
+    Returns
+    -------
+    str
+        The peak over δr to two decimals ("0.05 δr"), or, beyond the linear model, "more than
+        11.6 δr".
+    """
     return f"{s.ratio:.2f} δr" if s.exact else f"more than {number(s.ratio)} δr"
 
 
 def both_text(s: Scenario) -> str:
-    """"168 m (0.05 δr)", or "beyond the linear model (> 42.9 km, more than 11.6 δr)"."""
+    """The peak of a scenario as a distance and as a ratio of δr.
+
+    Parameters
+    ----------
+    s : Scenario
+        One evaluation of the joint model.
+
+    Returns
+    -------
+    str
+        "168 m (0.05 δr)", or "beyond the linear model (> 42.9 km, more than 11.6 δr)".
+    """
     if s.exact:
         return f"{length(s.joint.peak)} ({ratio_text(s)})"
     return f"beyond the linear model (> {length(s.joint.peak)}, {ratio_text(s)})"
 
 
 def label(key: str) -> str:
+    """The name of a row for a reader: its sensor, its error and the error's symbol.
+
+    Parameters
+    ----------
+    key : str
+        The row (:data:`ALL_KEYS` or :data:`INITIAL_KEYS`).
+
+    Returns
+    -------
+    str
+        For example "gyro drift Δω", "gyro angle random walk N_ω", "initial heading error δψ₀".
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a row.
+    """
     if key in RAND_KEYS:
         return f"{RR.ROWS[key][0]} {RR.ROWS[key][4]}"
     return " ".join(spec.LABEL[key])
 
 
 def show(key: str, value: float | None) -> str:
-    """A value in the row's display unit, or 'not published'."""
+    """A value in the row's display unit, or 'not published'.
+
+    Parameters
+    ----------
+    key : str
+        The row (:data:`ALL_KEYS` or :data:`INITIAL_KEYS`).
+    value : float or None
+        The value in the row's SI unit; None: not published.
+
+    Returns
+    -------
+    str
+        The value (:func:`number`) and its unit: °/h (gyro drift, gyro bias instability), ppm
+        (scale factors), ″ (misalignments), µg (accelerometer bias and bias instability), °/√h
+        (angle random walk), m/s/√h (velocity random walk), ° (initial heading), m/s (initial
+        velocity); "not published" for None.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a row.
+    """
     if value is None:
         return NOT_PUBLISHED
     if key in RAND_KEYS:
@@ -546,20 +831,59 @@ def show(key: str, value: float | None) -> str:
 
 
 def reading_text(p: Parameters) -> str:
+    """The reading in words: its window and the random errors' probability reading.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: its ``horizon`` and ``random_reading`` are read.
+
+    Returns
+    -------
+    str
+        For example "worst (the paper's: manoeuvre rows up to their Schuler peak); random
+        errors as R95".
+    """
     what = ("every error within the outage" if p.horizon == "outage"
             else "the paper's: manoeuvre rows up to their Schuler peak")
     return f"{p.horizon} ({what}); random errors as {p.random_reading}"
 
 
 def threshold(p: Parameters) -> str:
-    """The linear model's pass threshold with its margin, in one wording (the
-    verdicts, the compliance matrix, the requirement objects)."""
+    """The linear model's pass threshold with its margin, in one wording.
+
+    The one wording of the verdicts, the compliance matrix and the requirement objects.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: its δr [m] and model margin m [1] are read.
+
+    Returns
+    -------
+    str
+        "(1 − m)·δr = <distance> (δr = <distance> less the model margin m = <m> %)", the
+        distances by :func:`length`, m in whole percent.
+    """
     return (f"(1 − m)·δr = {length((1 - p.margin) * p.delta_r)} (δr = {length(p.delta_r)} less "
             f"the model margin m = {100 * p.margin:.0f} %)")
 
 
 def sentence(v: Verdict) -> str:
-    """The verdict in one sentence."""
+    """The verdict in one sentence.
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    str
+        The unit meets, fails or "cannot say", with its peak and peak ratio (:func:`both_text`)
+        against :func:`threshold`; with figures missing, their names and the peak with them at
+        zero and at their allocated values; beyond the linear model, said so.
+    """
     p = v.p
     s = v.main
     limit = threshold(p)
@@ -590,8 +914,22 @@ def sentence(v: Verdict) -> str:
 
 
 def scenario_rows(v: Verdict) -> list:
-    """Per scenario: peak, ratio, governing flight and time, first time δr is reached,
-    dominant contributor (display strings)."""
+    """One display row per scenario of a verdict.
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    list of dict
+        Per scenario, display strings: "figures" (the scenario's name), "peak |δp|"
+        (:func:`peak_text`), "peak / δr" (:func:`ratio_text`), "governing flight" (or "none"),
+        "at" (the time of the peak after the loss [min]), "δr first reached" ("never" or "after
+        N min"), "dominant" (the largest contributor and its share of the peak [%], or "none")
+        and "meets" ("yes" or "no").
+    """
     rows = []
     for s in v.scenarios:
         j = s.joint
@@ -610,7 +948,23 @@ def scenario_rows(v: Verdict) -> list:
 
 
 def figure_rows(v: Verdict) -> list:
-    """Per row: the figure, the allocated limit, the status and the reason (display)."""
+    """One display row per requirement row: the figure, its allocated limit, status, reason.
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    list of dict
+        Per row of :data:`ALL_KEYS`, then :data:`INITIAL_KEYS`, display strings:
+        "requirement" (:func:`label`), "figure" (as published, :func:`show`; an initial row:
+        the achieved k·σ at the loss, or "not published"), "shall not exceed" (the allocated
+        limit, or "not limited"), "status" (met, not met, not published, not comparable) and
+        "note" (why, the statistic caveat, beyond the linear model, or where an initial row's
+        value comes from; "–" for nothing).
+    """
     rows = []
     for k in ALL_KEYS:
         j = v.judged[k]
@@ -652,7 +1006,30 @@ def _scenario_json(s: Scenario) -> dict:
 
 
 def as_json(v: Verdict) -> dict:
-    """The ``verdict`` section of ``predict --format json`` and the scenarios (SI)."""
+    """The ``verdict`` section of ``predict --format json`` and the scenarios (SI).
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    dict
+        ``verdict``: ``meets`` (True, False, None), ``word``, ``reading`` (``horizon``,
+        ``probability_reading``, ``k``, ``margin`` [1]), ``peak_ratio`` (None beyond the linear
+        model) or ``peak_ratio_at_least``, ``missing``, ``dominant``, ``conditional``,
+        ``sentence`` and the ``rule``; ``scenarios``: per scenario ``peak_m`` [m] (None beyond
+        the linear model) or ``peak_at_least_m`` [m], ``peak_ratio``, ``deterministic_m`` and
+        ``random_m`` [m] at the peak, ``governing_flight``, ``governing_time_s`` [s],
+        ``time_to_delta_r_s`` [s] (None: never), ``first_reach_flight``, ``shares`` (fractions
+        of the peak), ``dominant``, ``beyond_linear_model``, ``meets``, ``flights``;
+        ``figures``: per row of :data:`ALL_KEYS` its ``si_unit``, ``value`` [SI], ``display``,
+        ``kind``, ``statistic``, ``used``, ``note``, ``allocated`` [SI] (None: not limited) and
+        ``status``; ``achieved``: per initial and bias row its ``value`` (k·σ) and ``sigma``
+        (1σ) [SI], ``k``, ``typed``, ``allocated`` [SI] and ``status``, or None without an
+        achieved state.
+    """
     p, s = v.p, v.main
     return {
         "verdict": {"meets": v.meets, "word": v.word,
@@ -681,9 +1058,21 @@ def as_json(v: Verdict) -> dict:
 
 
 def plot(v: Verdict):
-    """The horizontal position error |δp|(t) on the governing flight of each scenario:
-    the total, the deterministic part, k·σ and each contributor, with the
-    requirement δr and (1 − m)·δr dotted."""
+    """The horizontal position error |δp|(t) on the governing flight of each scenario.
+
+    The total, the deterministic part, k·σ and each contributor (above 1 % of the peak), with
+    the requirement δr and (1 − m)·δr dotted; one panel per scenario.
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        |δp| [km] against the time after the loss of GNSS [min].
+    """
     import matplotlib.pyplot as plt
     p = v.p
     n = len(v.scenarios)
@@ -727,21 +1116,63 @@ def plot(v: Verdict):
 # --------------------------------------------------------------------------
 
 def every_product(p: Parameters, path=None) -> dict:
-    """{product name: :class:`Verdict`} of every product of the products file."""
+    """The verdict of every product of the products file.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set.
+    path : str or pathlib.Path or None, optional
+        The products file; None: the default ``products.yml``.
+
+    Returns
+    -------
+    dict
+        {product name: :class:`Verdict`} (:func:`for_product`), in the file's order.
+
+    Raises
+    ------
+    products.ProductError
+        The products file is malformed (one line naming the product and field).
+    """
     from . import products
     return {pr.name: for_product(pr, p) for pr in products.load(path)}
 
 
 def unit_word(v: Verdict) -> str:
-    """The unit verdict for a table cell."""
+    """The unit verdict for a table cell.
+
+    Parameters
+    ----------
+    v : Verdict
+        A verdict of :func:`judge`.
+
+    Returns
+    -------
+    str
+        "meets", "fails", "cannot say", or "cannot say (meets on condition)" when the unit
+        meets with its missing figures at their allocated values.
+    """
     if v.meets is None and v.conditional:
         return "cannot say (meets on condition)"
     return v.word
 
 
 def matrix(verdicts: dict) -> "pd.DataFrame":
-    """Requirement × product: each figure met, not met, not published or not comparable
-    against its allocated limit, and the unit verdict in the last row (``unit``)."""
+    """The compliance matrix: requirement × product.
+
+    Parameters
+    ----------
+    verdicts : dict
+        {product name: :class:`Verdict`}, as :func:`every_product` gives.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows :data:`ALL_KEYS` + :data:`INITIAL_KEYS`: each figure met, not met, not published or
+        not comparable against its allocated limit; last row ``unit``: the unit verdict
+        (:func:`unit_word`); one column per product.
+    """
     import pandas as pd
     keys = list(ALL_KEYS + INITIAL_KEYS)
     data = {name: {**{k: v.status[k] for k in keys}, "unit": unit_word(v)}
