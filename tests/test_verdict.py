@@ -403,3 +403,18 @@ def test_each_product_in_the_probability_statistic_against_its_population():
             assert r.shares[0][0] in V.RAND_KEYS and not r.governing.family == "straight", name
     hg = PS.for_verdict(verdicts["HG1700"], p)
     assert verdicts["HG1700"].meets is False and hg.ratio < 0.75 and hg.meets is None
+
+
+def test_a_product_whose_published_figures_are_all_typed_over_gets_a_verdict():
+    """Typed random figures override every figure a product publishes: the filter then
+    reads (SI, kind, statistic) tuples only, and must read them as the product's, not
+    wrap them again as typed numbers (that raised a TypeError)."""
+    import dataclasses
+    pr = _products()["STIM300"]
+    arw = pr.figures["gyro.arw"]
+    only_arw = dataclasses.replace(pr, figures={"gyro.arw": arw})
+    typed = {"gyro.arw": 2 * arw.value}
+    v = V.for_product(only_arw, P, overrides=typed)
+    alone = V.for_figures(typed, P)
+    assert v.main.figures["gyro.arw"] == pytest.approx(2 * arw.value)
+    assert v.main.joint.peak == pytest.approx(alone.main.joint.peak, rel=1e-9)

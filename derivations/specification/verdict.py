@@ -210,7 +210,9 @@ def achieved(figures: dict, p: Parameters, name: str = "IMU") -> Achieved | None
         return None
     from . import aided as AD
     from . import filter_figures as FF
-    if all(not hasattr(f, "kind") for f in figures.values()):
+    # typed figures are plain numbers; a product's are Figures or, where a typed one
+    # overrides a published one, (SI, kind, statistic) tuples (for_product): kept as they are
+    if all(f is None or isinstance(f, (int, float)) for f in figures.values()):
         figures = {k: (v,) + TYPED_KINDS[k] for k, v in figures.items() if k in TYPED_KINDS and v}
     imu, _ = FF.convert(figures, p, name)
     # the filter does not read the requirement's δr, margin, reading or allocation:
