@@ -445,9 +445,16 @@ def _predict_log(args) -> int:
         data = imu_log.assess(args.log, p)
     except imu_log.LogError as exc:
         raise _UsageError(str(exc)) from None
+    # the requirements a static log tests, at their limits in the declared statistic
+    from .specification import budget, datasheet, probability
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        limits = dict(budget.bounds(p)) if p.statistic == "bound" else probability.sigmas(p)
+    tests = {k: datasheet.test_method(k, p, limits) for k in imu_log.ROWS}
+    data["requirements"] = imu_log.judge(data, limits, tests)
     if fmt == "json":
         data["parameters"] = {"source": p.source, "delta_r_m": p.delta_r, "outage_s": p.outage,
-                              "probability_reading": p.random_reading}
+                              "probability_reading": p.random_reading, "statistic": p.statistic}
         _finite(data)
         text = json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False)
         if not _encodable(text, sys.stdout):
@@ -485,6 +492,21 @@ def _predict_log(args) -> int:
     for row, d in data["rows"].items():
         lines.append(f"| {row} ({d['axis']}) | {d['display']} | {d['model_display']} | "
                      f"{d['bound_display']} | {d['k_sigma_m']:.0f} m = {d['share_of_delta_r']:.3f} δr |")
+    from .specification import random_rows as RR
+    lines += ["", f"Against the requirements it tests (the {p.statistic} statistic's limits; a "
+              "unit meets one when the upper confidence limit of every axis is within the limit, "
+              "on a log at least as long as the test method asks; bias instability as a "
+              "Gauss–Markov σ):", "",
+              "| requirement | limit | worst axis: fitted (interval) | log / needed | verdict |",
+              "|---|---|---|---|---|"]
+    for row, d in data["requirements"].items():
+        # the axis that decides the verdict (the worst; among equals the widest upward)
+        c, a = min(d["axes"].items(), key=lambda kv: (imu_log.VERDICTS.index(kv[1]["verdict"]),
+                                                      -kv[1]["interval"][1]))
+        lo, hi = (RR.display(row, x) for x in a["interval"])
+        lines.append(f"| {row} | {RR.display(row, d['limit'])} | {c}: {RR.display(row, a['value'])} "
+                     f"({lo} to {hi}) | {d['duration_s'] / 3600:.3g} h / {d['needed_s'] / 3600:.3g} h | "
+                     f"{d['verdict']}: {d['why']} |")
     _write("\n".join(lines), sys.stdout)
     return 0
 

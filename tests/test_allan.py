@@ -182,10 +182,62 @@ def test_predict_log_json(good_log):
     r = _cli("predict", "--log", str(good_log), "--format", "json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
-    assert set(d) == {"log", "channels", "rows", "parameters"}
+    assert set(d) == {"log", "channels", "rows", "parameters", "requirements"}
     g = d["channels"]["gyro_x"]["N"]
     assert g["interval"][0] <= g["value"] <= g["interval"][1]
     assert d["rows"]["gyro.bias_instability"]["model"] > d["rows"]["gyro.bias_instability"]["fitted"]
+
+
+def test_predict_log_judges_the_requirements_a_log_tests(good_log):
+    """Each random row at its limit in the declared statistic (the table's), judged by
+    its test method: the upper confidence limit within the limit, on a long enough
+    log. This log (simulated, about half an hour) is far too noisy for the gyro
+    limits and too short to show the accelerometer ones."""
+    d = json.loads(_cli("predict", "--log", str(good_log), "--format", "json").stdout)
+    table = json.loads(_cli("table", "--format", "json").stdout)
+    req = d["requirements"]
+    assert set(req) == set(LOG.ROWS) and d["parameters"]["statistic"] == table["parameters"]["statistic"]
+    for row, r in req.items():
+        assert r["limit"] == pytest.approx(table["random"]["rows"][row]["limit"], rel=1e-12)
+        assert r["needed_s"] == pytest.approx(table["random"]["rows"][row]["test_method"]["duration_s"])
+        assert r["verdict"] in LOG.VERDICTS and len(r["axes"]) == 3
+    assert req["gyro.arw"]["verdict"] == "does not meet"
+    assert req["accel.vrw"]["verdict"] == "not shown" and "the log lasts" in req["accel.vrw"]["why"]
+    md = _cli("predict", "--log", str(good_log)).stdout
+    assert "Against the requirements it tests" in md and "| gyro.arw | " in md and "does not meet" in md
+
+
+def _channels(sensor_value, lo, hi):
+    return {c: {"N": {"value": sensor_value, "interval": [lo, hi]},
+                "B": {"value": sensor_value, "interval": [lo, hi]}} for c in LOG.CHANNELS}
+
+
+@pytest.mark.parametrize("limit, hours, verdict, why", [
+    (2.0, 10.0, "meets", "within the limit"),
+    (0.5, 10.0, "does not meet", "lower confidence limit exceeds"),
+    (0.5, 0.1, "does not meet", "lower confidence limit exceeds"),     # a short log still fails
+    (1.1, 10.0, "not shown", "straddles"),
+    (2.0, 0.1, "not shown", "the log lasts 0.1 h"),
+])
+def test_a_log_meets_a_limit_only_by_its_upper_confidence_limit(limit, hours, verdict, why):
+    data = {"log": {"duration_s": hours * 3600.0}, "channels": _channels(1.0, 0.9, 1.2)}
+    tests = {k: {"duration_s": 3600.0} for k in LOG.ROWS}
+    got = LOG.judge(data, {"gyro.arw": limit, "accel.vrw": limit, "gyro.bias_instability": 1e9,
+                           "accel.bias_instability": 1e9}, tests)
+    assert got["gyro.arw"]["verdict"] == verdict and why in got["gyro.arw"]["why"]
+    assert got["accel.vrw"]["verdict"] == verdict
+
+
+def test_a_bias_instability_is_judged_as_the_filter_sees_it():
+    from derivations.specification.filter_figures import gauss_markov_factors
+    per_B = gauss_markov_factors()["sigma_per_B"]
+    assert per_B > 1.05                           # the conversion matters at this limit
+    data = {"log": {"duration_s": 1e6}, "channels": _channels(1.0, 0.9, 1.0)}
+    tests = {k: {"duration_s": 3600.0} for k in LOG.ROWS}
+    got = LOG.judge(data, {k: 1.01 for k in LOG.ROWS}, tests)
+    assert got["gyro.arw"]["verdict"] == "meets"                  # N as fitted: 1.0 ≤ 1.01
+    assert got["gyro.bias_instability"]["verdict"] != "meets"     # σ = (c/p)·B > 1.01
+    assert got["gyro.bias_instability"]["axes"]["gyro_x"]["interval"][1] == pytest.approx(per_B)
 
 
 def _file(d, content):

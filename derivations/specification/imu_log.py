@@ -518,3 +518,79 @@ def assess(path, p) -> dict:
     return {"log": {"source": log.source, "samples": int(len(log.time)), "rate_hz": log.rate,
                     "duration_s": float(log.time[-1] - log.time[0]), "confidence": CONFIDENCE},
             "channels": channels, "rows": rows}
+
+
+# --------------------------------------------------------------------------
+# the log against the requirements it can test
+# --------------------------------------------------------------------------
+
+#: the words of a judgement, worst first
+VERDICTS = ("does not meet", "not shown", "meets")
+
+
+def _axis_verdict(lo: float, hi: float, limit: float, long_enough: bool) -> str:
+    if lo > limit:
+        return "does not meet"            # even the lower confidence limit is over it
+    if hi <= limit and long_enough:
+        return "meets"                    # the acceptance criterion of the test method
+    return "not shown"
+
+
+def judge(data: dict, limits: dict, tests: dict) -> dict:
+    """A static log against the requirements a static log tests: each random row's
+    test method (:func:`derivations.specification.datasheet.test_method`, a static
+    log for the Allan variance) accepts a unit when the upper confidence limit of
+    its fitted figure does not exceed the limit, on a log at least as long as the
+    method asks.
+
+    Parameters
+    ----------
+    data : dict
+        :func:`assess`'s result (SI): the log's length and each channel's fitted
+        N, B, K with their confidence intervals.
+    limits : dict
+        Row -> its limit in the declared statistic (SI): the angle or velocity
+        random walk N [rad/√s, m/s/√s], a bias instability's Gauss–Markov σ
+        [rad/s, m/s²].
+    tests : dict
+        Row -> its test method (a dict with ``duration_s``, the least log length [s]).
+
+    Returns
+    -------
+    dict
+        Row (of :data:`ROWS`) -> ``{"limit", "needed_s", "duration_s", "axes",
+        "verdict", "why"}``: ``axes`` per channel of the row's sensor its
+        ``{"value", "interval", "verdict"}`` in the limit's terms (a bias
+        instability's B times σ/B = c/p, the filter's Gauss–Markov σ [SI]);
+        ``verdict`` the worst axis's (one of :data:`VERDICTS`), ``why`` in plain
+        words.
+    """
+    from .filter_figures import gauss_markov_factors
+    per_B = gauss_markov_factors()["sigma_per_B"]
+    T = data["log"]["duration_s"]
+    out = {}
+    for row, (sensor, coef) in ROWS.items():
+        limit, needed = limits[row], float(tests[row]["duration_s"])
+        scale = per_B if coef == "B" else 1.0
+        axes = {}
+        for c in CHANNELS:
+            if not c.startswith(sensor):
+                continue
+            d = data["channels"][c][coef]
+            lo, hi = (scale * x for x in d["interval"])
+            axes[c] = {"value": scale * d["value"], "interval": [lo, hi],
+                       "verdict": _axis_verdict(lo, hi, limit, T >= needed)}
+        verdict = min((a["verdict"] for a in axes.values()), key=VERDICTS.index)
+        worst = [c for c, a in axes.items() if a["verdict"] == verdict]
+        if verdict == "meets":
+            why = "every axis's upper confidence limit is within the limit"
+        elif verdict == "does not meet":
+            why = f"{', '.join(worst)}: the lower confidence limit exceeds the limit"
+        elif T < needed:
+            why = (f"the log lasts {T / 3600:.3g} h; the test method asks for at least "
+                   f"{needed / 3600:.3g} h")
+        else:
+            why = f"{', '.join(worst)}: the confidence interval straddles the limit (a longer log narrows it)"
+        out[row] = {"limit": limit, "needed_s": needed, "duration_s": T, "axes": axes,
+                    "verdict": verdict, "why": why}
+    return out
