@@ -120,6 +120,17 @@ def test_speed_changes_count_legs_not_noise():
     assert dv == pytest.approx(100, abs=7)
 
 
+@pytest.mark.parametrize("V, legs", [
+    ([100, 109, 91], [-18]),                  # the first leg's extreme is not its start
+    ([100, 105, 95, 110], [-10, 15]),
+    ([100, 120, 125, 110], [25, -15]),
+    ([100, 104, 97, 103], []),                # within the hysteresis
+    ([100, 90, 95, 80], [-20]),
+])
+def test_speed_changes_from_the_first_sample_on(V, legs):
+    assert WI.speed_changes(np.array(V, float)) == pytest.approx(legs)
+
+
 # --------------------------------------------------------------------------
 # the linear model along any motion
 # --------------------------------------------------------------------------

@@ -167,15 +167,23 @@ def speed_changes(V: np.ndarray, dv_min: float = DV_MIN) -> list:
         least ``dv_min``; empty when the speed stays within ``dv_min`` of its
         extremes.
     """
-    legs, start, ext, direction = [], float(V[0]), float(V[0]), 0
+    legs, start, direction = [], float(V[0]), 0
+    hi = lo = ext = start
     for v in map(float, V[1:]):
-        if direction >= 0 and v > ext:
+        if direction == 0:
+            # no direction yet: the first leg runs from the start to the extreme the
+            # speed then moves dv_min away from (both extremes watched)
+            hi, lo = max(hi, v), min(lo, v)
+            if hi - v >= dv_min:
+                legs.append(hi - start)
+                start, ext, direction = hi, v, -1
+            elif v - lo >= dv_min:
+                legs.append(lo - start)
+                start, ext, direction = lo, v, 1
+            continue
+        if (v - ext) * direction > 0:
             ext = v
-        elif direction <= 0 and v < ext:
-            ext = v
-        if direction == 0 and abs(ext - start) >= dv_min:
-            direction = 1 if ext > start else -1
-        elif direction != 0 and (ext - v) * direction >= dv_min:
+        elif (ext - v) * direction >= dv_min:
             legs.append(ext - start)
             start, ext, direction = ext, v, -direction
     legs.append(ext - start)
