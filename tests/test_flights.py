@@ -193,6 +193,8 @@ def test_a_csv_export_gives_the_same_windows_and_peaks(tmp_path):
     assert np.allclose([w.peak_ratio for w in a.windows], [w.peak_ratio for w in b.windows],
                        rtol=1e-9)
     assert a.worst.start_s == b.worst.start_s
+    # the step flown is the step reported
+    assert FL.as_json(a)["step_s"] == 120.0 and "every 120 s" in FL.markdown(a)
 
 
 def test_units_from_the_column_names(tmp_path):

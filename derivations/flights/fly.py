@@ -36,6 +36,7 @@ class Flown:
     windows: list
     unit: ER.Unit
     p: Parameters
+    step: float = WI.STEP       # [s] between two losses of GNSS
 
     @property
     def inside(self) -> list:
@@ -132,7 +133,7 @@ def fly(source, p: Parameters, product: str | None = None, step: float = WI.STEP
     if unit is None:
         unit = ER.product_unit(product, p) if product else ER.allocated_unit(p)
     ER.fly(m, wins, p, unit)
-    return Flown(tr, m, wins, unit, p)
+    return Flown(tr, m, wins, unit, p, step)
 
 
 def window_json(w: WI.Window) -> dict:
@@ -168,7 +169,7 @@ def as_json(f: Flown) -> dict:
     dict
         ``track``: ``source``, ``name``, ``start`` (UTC, ISO), ``samples``,
         ``duration_s`` [s], ``notes``; ``unit``: its name; ``outage_s`` [s];
-        ``step_s``: :data:`derivations.flights.windows.STEP` [s]; ``delta_r_m`` [m];
+        ``step_s``: the step between two losses the flight was flown at [s]; ``delta_r_m`` [m];
         ``windows``: every window (:func:`window_json`); ``worst``: the window of
         the largest error, with ``latitude`` and ``longitude`` [deg] at the loss and
         ``deterministic_m``, ``random_m`` [m] at the peak; ``worst_inside``: the worst
@@ -183,7 +184,7 @@ def as_json(f: Flown) -> dict:
                   "samples": len(f.track), "duration_s": round(float(f.track.t[-1]), 3),
                   "notes": list(f.track.notes)},
         "unit": f.unit.name,
-        "outage_s": f.p.outage, "step_s": WI.STEP, "delta_r_m": f.p.delta_r,
+        "outage_s": f.p.outage, "step_s": f.step, "delta_r_m": f.p.delta_r,
         "windows": [window_json(x) for x in f.windows],
         "worst": {**window_json(w), "latitude": round(w.latitude, 6), "longitude": round(w.longitude, 6),
                   "deterministic_m": round(w.parts["deterministic"], 3),
@@ -219,7 +220,7 @@ def markdown(f: Flown) -> str:
     p = f.p
     worst = f.worst
     wi = f.worst_inside()
-    lines = [f"# {f.track.name}: {len(f.windows)} losses of GNSS every {WI.STEP:.0f} s, "
+    lines = [f"# {f.track.name}: {len(f.windows)} losses of GNSS every {f.step:.0f} s, "
              f"each {p.outage / 60:.0f} min", "",
              f"Track: {f.track.source} ({len(f.track)} samples, {f.track.t[-1] / 3600:.2f} h"
              + (f", from {f.track.start}" if f.track.start else "") + ")",
