@@ -176,6 +176,8 @@ def test_predict_log_shows_the_fitted_figures(good_log):
     for c in LOG.CHANNELS:
         assert f"| {c} |" in r.stdout
     assert "gyro.arw" in r.stdout and "k·σ of δp" in r.stdout and "e-0" not in r.stdout
+    assert "Against the requirements it tests" in r.stdout and "| gyro.arw | " in r.stdout
+    assert "does not meet" in r.stdout
 
 
 def test_predict_log_json(good_log):
@@ -189,22 +191,23 @@ def test_predict_log_json(good_log):
 
 
 def test_predict_log_judges_the_requirements_a_log_tests(good_log):
-    """Each random row at its limit in the declared statistic (the table's), judged by
-    its test method: the upper confidence limit within the limit, on a long enough
-    log. This log (simulated, about half an hour) is far too noisy for the gyro
-    limits and too short to show the accelerometer ones."""
+    """Each random row at its limit in the declared statistic (the one the table
+    prints), judged by its test method: the upper confidence limit within the limit,
+    on a long enough log. This log (simulated, about half an hour) is far too noisy
+    for the gyro limits and too short to show the accelerometer ones."""
+    from derivations.specification import budget, datasheet, params
+    p = params.load()
+    assert p.statistic == "bound"
     d = json.loads(_cli("predict", "--log", str(good_log), "--format", "json").stdout)
-    table = json.loads(_cli("table", "--format", "json").stdout)
     req = d["requirements"]
-    assert set(req) == set(LOG.ROWS) and d["parameters"]["statistic"] == table["parameters"]["statistic"]
+    assert set(req) == set(LOG.ROWS) and d["parameters"]["statistic"] == p.statistic
+    limits = budget.bounds(p)
     for row, r in req.items():
-        assert r["limit"] == pytest.approx(table["random"]["rows"][row]["limit"], rel=1e-12)
-        assert r["needed_s"] == pytest.approx(table["random"]["rows"][row]["test_method"]["duration_s"])
+        assert r["limit"] == pytest.approx(limits[row], rel=1e-12)
+        assert r["needed_s"] == pytest.approx(datasheet.test_method(row, p, limits)["duration_s"])
         assert r["verdict"] in LOG.VERDICTS and len(r["axes"]) == 3
     assert req["gyro.arw"]["verdict"] == "does not meet"
     assert req["accel.vrw"]["verdict"] == "not shown" and "the log lasts" in req["accel.vrw"]["why"]
-    md = _cli("predict", "--log", str(good_log)).stdout
-    assert "Against the requirements it tests" in md and "| gyro.arw | " in md and "does not meet" in md
 
 
 def _channels(sensor_value, lo, hi):
