@@ -1,5 +1,5 @@
-"""The public interface documents itself: every public function of the modules a
-user calls (the specification, the real flights) states its parameters with
+"""The public interface documents itself: every public function of the layers a
+user calls (the specification, its verification, the real flights) states its parameters with
 their units and what it returns (numpydoc sections), and those modules open
 with a short docstring, the long explanations standing in the chapters and
 the developer notes.
@@ -15,10 +15,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 #: the modules whose public functions are the interface a reader calls
-MODULES = sorted(
-    [ROOT / "derivations" / "specification" / f"{m}.py"
-     for m in ("predict", "envelope", "budget", "probability", "verdict")]
-    + [p for p in (ROOT / "derivations" / "flights").glob("*.py") if p.name != "__init__.py"])
+MODULES = sorted(p for layer in ("specification", "verification", "flights")
+                 for p in (ROOT / "derivations" / layer).glob("*.py") if p.name != "__init__.py")
 #: a module docstring longer than this is an essay (it belongs in a chapter)
 MODULE_DOC_LINES = 40
 

@@ -1,51 +1,28 @@
 """The aided phase: what the Kalman filter leaves at the loss of GNSS (covariance analysis).
 
-The book's outages start from a perfect state. An integrated navigator starts
-its outage from what its Kalman filter has made of the aided phase: this module
-is the covariance analysis of that filter, the method navigation engineers
-use for an INS error budget (Grewal & Andrews, *Kalman Filtering*, the INS
-error-budget chapter): the error covariance P of an error-state Kalman filter,
-propagated with the filter's own model through the aided phase (with GNSS
-updates) and then through the outage (without), and each error source's
-contribution to it shown apart.
+The covariance analysis of the 19-state error-state Kalman filter of the aided phase (F and G
+derived in :mod:`derivations.theory.error_state`), propagated through the parameter file's
+``aided`` section with GNSS fixes, then through the outage without, each error source's
+contribution apart. It holds :func:`analyse` (an :class:`Analysis`: σ of every state over the
+aided phase, the covariance at the loss and its budget per source of :data:`SOURCES`, σ of
+the position error over the outage), :func:`pattern` (the aided flight and the window where
+GNSS may be lost), :func:`free_sigma` (an outage alone, no GNSS), :func:`residual_table`
+(the σ at the loss of :data:`RESIDUALS`), and the IMU as the filter sees it
+(:class:`SensorModel`, :class:`IMUModel`).
 
-The filter
-----------
-* State (19): horizontal position and velocity errors (N1, E1), the attitude
-  error ψ (N1, U, E1; ψ_U the heading error), turn-on biases of the three gyros
-  and the three accelerometers (random constants, random-walking when the IMU
-  has a rate random walk), in-run Gauss–Markov biases of both (correlation
-  time τ, stationary σ). The dynamics F and the noise input G are derived in
-  SymPy from the book's model in both channels
-  (:mod:`derivations.theory.error_state`), with the frame rate ω_in (Earth +
-  transport rate) and the Coriolis term (``earth=True``, the default, as in
-  the pyins filter of the cross-check) or without (``earth=False``: the book's
-  model).
-* Scale factors and misalignments are not states: they stay the book's
-  deterministic rows at their full value in the outage (stated choice).
-* Loosely coupled GNSS: position and velocity fixes (N1, E1), white, 1σ per
-  axis from the parameter file's ``aided`` section, at its update rate.
-* Discretisation: on a grid of step h ≤ 1 s (an integer fraction of the GNSS
-  interval), F and G taken at the step's midpoint; Φ = e^{F·h} and the
-  process-noise integral Q_d = ∫ Φ(s) G Q Gᵀ Φ(s)ᵀ ds from one matrix
-  exponential (Van Loan, 1978: ``scipy.linalg.expm``).
-* Updates: Kalman gain, Joseph form.
+Key facts: SI units throughout (m, s, rad, m/s, m/s²; the sensor figures as in
+:class:`SensorModel`); the level frame (N1, U, E1) and the state names of
+``error_state.STATE_NAMES`` (ψ_U the heading error; errors computed minus true); every σ is
+1σ per axis. GNSS: loosely coupled position and velocity fixes (N1, E1), white, 1σ per axis
+from ``aided``, at its update rate. Steps h ≤ :data:`MAX_STEP` (1 s), an integer fraction of
+the GNSS interval; Van Loan discretisation, Joseph-form updates. ``earth=True`` (the default
+of :func:`analyse`) keeps the Earth and transport rates and the Coriolis term; ``earth=False``
+is the book's model. Scale factors and misalignments are not states (they stay the book's
+deterministic rows). The flight heads north at ``flight.speed``; after the loss it completes
+the turn it is in and flies straight. With the full filter's gains, the sources' covariances
+add up to the filter's.
 
-The flight
-----------
-:func:`pattern` builds the aided flight from the ``aided`` section (straight,
-or straight legs joined by alternating turns), flown at ``flight.speed``
-heading north at the start, with the strapdown simulation's own trajectory
-segments (:mod:`derivations.simulation.trajectories`). After the loss the
-aircraft completes the turn it is in and flies straight (the outage).
-
-The budget
-----------
-With the gains of the full filter held fixed, the covariance is linear in the
-sources: P = Σᵢ Pᵢ, where Pᵢ is propagated from source i's share of the
-initial covariance or process noise, and updated with Pᵢ⁺ = A Pᵢ Aᵀ + K Rᵢ Kᵀ
-(A = I − K H; Rᵢ the source's part of the GNSS noise). The sum is checked
-against the full P.
+The method in detail: docs/modules/specification_aided.md.
 """
 from __future__ import annotations
 
@@ -105,10 +82,37 @@ def pattern(p: Parameters, a: Aided | None = None):
     """The aided flight: ``(segments, loss window (t0, t1) [s])``.
 
     Segments of :mod:`derivations.simulation.trajectories` (straight legs and
-    coordinated turns alternating in direction, see
-    :func:`derivations.specification.params.aided_layout`); the loss window is
-    the end of the phase (``loss = straight``: t0 = t1 = duration) or the last
-    turn (``loss = turn``).
+    coordinated level turns alternating in direction, the first to the right, see
+    :func:`derivations.specification.params.aided_layout`), flown at ``p.speed``
+    from heading north; the loss window is the end of the phase (``loss =
+    straight``: t0 = t1 = duration) or the last turn (``loss = turn``).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: reads ``p.speed`` [m/s], ``p.roll_rate`` [rad/s] and
+        ``p.gravity`` [m/s²] (the turns' coordination), and ``p.aided`` unless ``a`` is given.
+    a : Aided or None
+        The aided phase (SI: ``duration`` [s], ``turn_angle`` and ``bank`` [rad],
+        ``turn_interval`` [s], ``flown``, ``loss``); None (default): ``p.aided``.
+
+    Returns
+    -------
+    tuple
+        ``(segments, (t0, t1))``: the list of
+        :class:`derivations.simulation.trajectories.Segment` of the aided phase, which
+        lasts ``duration`` [s] (one straight leg when ``flown = straight``; with ``loss =
+        turn`` it ends with the last turn); and the loss window [s from the start of
+        aiding]: ``(duration, duration)``, or ``(duration − turn time, duration)`` for
+        ``loss = turn``.
+
+    Raises
+    ------
+    ParameterError
+        No ``aided`` section (and no ``a``); ``loss = turn`` with ``flown = straight``; a
+        turn that cannot be flown at the bank, roll rate and speed; a duration that holds
+        no turn of the pattern (:func:`derivations.specification.params.aided_layout`;
+        one line).
     """
     from ..simulation import trajectories as tr
     a = a or require_aided(p)
@@ -273,6 +277,28 @@ RESIDUALS = {"heading": "psi_U", "tilt N1": "psi_N", "tilt E1": "psi_E",
 
 
 def residual_table(loss_sigma_all: dict) -> dict:
+    """σ at the loss of each residual of :data:`RESIDUALS`, the largest over the candidate losses.
+
+    Parameters
+    ----------
+    loss_sigma_all : dict
+        ``{state name: σ at each candidate loss}`` (:attr:`Analysis.loss_sigma_all`): the
+        filter's 1σ of every state of ``error_state.STATE_NAMES`` in SI (δr [m], δv [m/s],
+        ψ [rad], gyro biases [rad/s], accelerometer biases [m/s²]), an array over the
+        candidate losses (one, or every step of the last turn).
+
+    Returns
+    -------
+    dict
+        ``{label: σ}`` in :data:`RESIDUALS` order (heading, tilt N1/E1, velocity N1/E1,
+        gyro and accelerometer turn-on and in-run biases per axis X, Y, Z): the largest σ
+        over the candidates [SI unit of the state].
+
+    Raises
+    ------
+    KeyError
+        A state of :data:`RESIDUALS` missing from ``loss_sigma_all``.
+    """
     return {label: float(np.max(loss_sigma_all[name])) for label, name in RESIDUALS.items()}
 
 
@@ -284,6 +310,42 @@ def analyse(imu: IMUModel, p: Parameters, aided: Aided | None = None, earth: boo
     through :meth:`Aided.with_overrides`); ``outage`` [s] the length of the
     outage analysed (default ``requirement.outage``). Cached on disk (keyed by
     the values, not the file name).
+
+    Parameters
+    ----------
+    imu : IMUModel
+        The gyros and accelerometers as the filter models them (SI; :class:`SensorModel`).
+    p : Parameters
+        The parameter set: the flight (``speed`` [m/s], ``latitude`` [rad], ``radius`` [m],
+        ``gravity`` [m/s²], ``roll_rate`` [rad/s]), ``outage`` [s] and the ``aided`` section.
+    aided : Aided or None
+        The aided phase to analyse instead of ``p.aided`` (SI); None (default): ``p.aided``.
+    earth : bool
+        Keep the Earth rate, transport rate and Coriolis term in F (default True);
+        False: the book's model.
+    outage : float or None
+        Length of the outage analysed after the loss [s]; None or 0 (default):
+        ``p.outage``.
+
+    Returns
+    -------
+    Analysis
+        ``time`` [s from the start of aiding]; ``sigma`` ``{state: σ(t)}``, the filter's
+        1σ (after the update at a fix) over the aided phase, SI; ``loss_times`` [s] the
+        candidate losses and ``loss`` [s] the one taken (the candidate whose outage reaches
+        the largest per-axis σ of δr); ``P_loss`` (19, 19) the covariance there (SI, state order
+        ``error_state.STATE_NAMES``); ``budget_loss`` ``{source: (19, 19)}`` per key of
+        :data:`SOURCES`, adding up to ``P_loss``; ``outage_time`` [s since the loss];
+        ``outage_sigma`` (T, 2) the 1σ of δr (N1, E1) [m] after that loss;
+        ``outage_budget`` ``{source: (T, 2)}`` the same per source [m] (their squares
+        add); ``loss_sigma_all`` ``{state: σ at each candidate}``; ``events`` the flight's
+        event times [s].
+
+    Raises
+    ------
+    ParameterError
+        No ``aided`` section and no ``aided`` given, or a pattern that cannot be flown
+        (:func:`pattern`; one line).
     """
     a = aided or require_aided(p)
     q = dataclasses.replace(p, source="", aided=a)
@@ -400,13 +462,42 @@ def _analyse(imu: IMUModel, p: Parameters, earth: bool, outage: float) -> Analys
 
 def free_sigma(imu: IMUModel, p: Parameters, duration: float, P0=None, earth: bool = False,
                segments=None, h: float = 1.0):
-    """σ of the position error (N1, E1) with no GNSS, from covariance ``P0`` (default
-    zero: only the IMU's noises and bias states act), along ``segments`` (default
-    straight flight) for ``duration`` [s]. Returns ``(t, σ (T, 2))``.
+    """σ of the position error (N1, E1) with no GNSS, from covariance ``P0``, along
+    ``segments`` for ``duration`` [s]: ``(t, σ (T, 2))``.
 
-    The outage of :func:`analyse` in isolation: with ``P0`` zero and one noise
+    The outage of :func:`analyse` in isolation: with the default ``P0`` and one noise
     source it is the random rows' σ_r(t) of :mod:`derivations.specification.random_rows`
     (tested), computed here by Van Loan steps instead of closed forms.
+
+    Parameters
+    ----------
+    imu : IMUModel
+        The gyros and accelerometers as the filter models them (SI; :class:`SensorModel`).
+    p : Parameters
+        The parameter set: ``speed`` [m/s], ``gravity`` [m/s²], ``radius`` [m] and, with
+        ``earth``, ``latitude`` [rad].
+    duration : float
+        Time propagated [s].
+    P0 : ndarray or None
+        Initial covariance (19, 19), SI, state order ``error_state.STATE_NAMES``, used as
+        given; None (default): zero but for the bias states, each at its σ² of ``imu``
+        (turn-on ``bias``, in-run ``gm_sigma``), so that only the IMU's noises and biases
+        act.
+    earth : bool
+        Keep the Earth rate, transport rate and Coriolis term (default False: the book's
+        model).
+    segments : list of Segment or None
+        The flight (:mod:`derivations.simulation.trajectories` segments, flown at
+        ``p.speed`` from heading north), lasting at least ``duration`` + ``h``; None
+        (default): straight flight.
+    h : float
+        Propagation step [s] (default 1 s).
+
+    Returns
+    -------
+    tuple
+        ``(t, sigma)``: ``t`` (T,) the times k·h [s], T = round(duration/h) + 1;
+        ``sigma`` (T, 2) the 1σ of δr along N1 and E1 [m].
     """
     from threadpoolctl import threadpool_limits
 

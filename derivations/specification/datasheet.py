@@ -66,7 +66,24 @@ FIGURE = {
 
 
 def tests(p: Parameters) -> dict:
-    """The section ``tests`` as a dict (SI)."""
+    """The section ``tests`` as a dict (SI).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    dict
+        ``temperature_low`` and ``temperature_high`` [K], ``lifetime`` [s], ``confidence``,
+        ``resolution`` and ``noise_share`` [1] (fractions, e.g. 0.95).
+
+    Raises
+    ------
+    ParameterError
+        When ``p`` has no ``tests`` section (a Parameters built in code).
+    """
     if not p.tests:
         from .params import ParameterError
         raise ParameterError("tests: missing section (the test methods need it)")
@@ -74,7 +91,29 @@ def tests(p: Parameters) -> dict:
 
 
 def turn_on_count(confidence: float, resolution: float) -> int:
-    """The least n whose upper confidence limit of a 1σ is within (1 + resolution)·s."""
+    """The least n whose upper confidence limit of a 1σ is within (1 + resolution)·s.
+
+    The upper limit at confidence c of a standard deviation s from n samples is
+    s·√((n − 1)/χ²_{1−c}(n − 1)), χ²_{1−c}(n − 1) the (1 − c) quantile of the χ²
+    distribution of n − 1 degrees of freedom.
+
+    Parameters
+    ----------
+    confidence : float
+        The confidence level c [1], 0 < c < 1 (``tests.confidence``, 50 % to 99.9 % in the file).
+    resolution : float
+        How far above s the limit may lie [1], > 0 (``tests.resolution``, 5 % to 100 %).
+
+    Returns
+    -------
+    int
+        The count n (turn-ons or runs), at least 2.
+
+    Raises
+    ------
+    ValueError
+        When no n below 100000 reaches the resolution.
+    """
     from scipy.stats import chi2
     for n in range(2, 100000):
         if math.sqrt((n - 1) / chi2.ppf(1 - confidence, n - 1)) <= 1 + resolution:
@@ -83,7 +122,24 @@ def turn_on_count(confidence: float, resolution: float) -> int:
 
 
 def allan_length(tau: float, resolution: float) -> float:
-    """The least log length [s] resolving an Allan deviation at ``tau`` to ``resolution``."""
+    """The least log length [s] resolving an Allan deviation at ``tau`` to ``resolution``.
+
+    An Allan deviation at τ from a log of length T has the relative uncertainty
+    1/√(2(T/τ − 1)) (IEEE Std 952, annex C); T = τ·(1 + 1/(2·resolution²)) makes
+    it ``resolution``.
+
+    Parameters
+    ----------
+    tau : float
+        The averaging time τ [s].
+    resolution : float
+        The allowed relative uncertainty [1], > 0 (``tests.resolution``).
+
+    Returns
+    -------
+    float
+        The log length T [s].
+    """
     return tau * (1.0 + 1.0 / (2.0 * resolution ** 2))
 
 
@@ -92,6 +148,31 @@ def _deg(k):
 
 
 def conditions(key: str, p: Parameters) -> str:
+    """The conditions over which row ``key``'s limit holds, in words.
+
+    Sensor rows: the operating temperature range of ``tests`` [°C]; the
+    deterministic rows (:data:`spec.ROW_KEYS`) also the service life (whole years)
+    and every turn-on; the misalignments the reference frame (:data:`REFERENCE_FRAME`);
+    the Gauss–Markov rows their correlation time τ_c [h]. The errors at the loss
+    (``initial.*``): the declared aided phase (:func:`aided_conditions`).
+
+    Parameters
+    ----------
+    key : str
+        A row: deterministic (``gyro.drift``, ...), random (``gyro.arw``, ...) or ``initial.*``.
+    p : Parameters
+        The frozen parameter set (SI units), with its ``tests`` section.
+
+    Returns
+    -------
+    str
+        The conditions, one sentence fragment.
+
+    Raises
+    ------
+    ParameterError
+        When ``p`` has no ``tests`` section (:func:`tests`).
+    """
     t = tests(p)
     if key.startswith("initial."):
         return aided_conditions(p)
@@ -107,7 +188,21 @@ def conditions(key: str, p: Parameters) -> str:
 
 
 def aided_conditions(p: Parameters) -> str:
-    """The declared aided phase, in words (the conditions of the integration requirements)."""
+    """The declared aided phase, in words (the conditions of the integration requirements).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units); ``p.aided`` may be None.
+
+    Returns
+    -------
+    str
+        The aided phase: its duration [min], the pattern flown (turn angle and bank [°],
+        interval [min]), the GNSS fixes (position [m] and velocity [m/s] accuracy, 1σ per
+        axis, white; rate [Hz]), no lever arm, where GNSS is lost, and the initial heading and
+        tilt accuracy [°, 1σ]; or a sentence saying the aided phase is not declared.
+    """
     a = p.aided
     if a is None:
         return "the aided phase is not declared (section aided missing)"
@@ -123,6 +218,27 @@ def aided_conditions(p: Parameters) -> str:
 
 
 def statistic(key: str, p: Parameters) -> str:
+    """The statistic a row's limit is stated in, in words.
+
+    The noise rows (:data:`random_rows.ROW_KEYS`): always the 1σ of the process,
+    each axis. The errors at the loss (``initial.*``): the 1σ
+    (``requirement.statistic: probability``) or the maximum, either sign, over the
+    runs of the declared aided phase. The other rows: the 1σ over the population of
+    units and turn-ons, zero mean (probability), or the maximum, each axis, either
+    sign, over every unit, the temperature range and the service life (bound).
+
+    Parameters
+    ----------
+    key : str
+        A row key.
+    p : Parameters
+        The frozen parameter set; its ``statistic`` (``"bound"`` or ``"probability"``) decides.
+
+    Returns
+    -------
+    str
+        The statistic, e.g. ``"1σ of the process, each axis"``.
+    """
     if key in RR.ROW_KEYS:
         return "1σ of the process, each axis"
     if key.startswith("initial."):
@@ -149,14 +265,78 @@ NOISE_OF = {"gyro.drift": "gyro.arw", "accel.bias": "accel.vrw"}
 
 
 def averaging_time(key: str, p: Parameters, limits: dict) -> float:
-    """The averaging time [s] of one static position: the noise row's white noise at
-    its limit N leaves at most ``noise_share`` of the bias limit b: (N / (share·b))²."""
+    """The averaging time [s] of one static position of a bias test.
+
+    The noise row's white noise at its limit N (:data:`NOISE_OF`: ``gyro.arw`` for
+    ``gyro.drift``, ``accel.vrw`` for ``accel.bias``) leaves N/√T in an average
+    over T; T = (N / (share·b))² keeps that at ``noise_share`` of the bias limit b.
+
+    Parameters
+    ----------
+    key : str
+        ``"gyro.drift"`` or ``"accel.bias"``.
+    p : Parameters
+        The frozen parameter set, with its ``tests`` section (``noise_share`` [1]).
+    limits : dict
+        The limits in the declared statistic by row, SI; needs ``key`` (b [rad/s] or [m/s²])
+        and its noise row (N [rad/√s] or [m/s/√s]).
+
+    Returns
+    -------
+    float
+        T [s] (0 when b is inf).
+
+    Raises
+    ------
+    KeyError
+        When ``key`` has no noise row, or ``limits`` lacks one of the two rows.
+    ParameterError
+        When ``p`` has no ``tests`` section.
+    """
     N, b = limits[NOISE_OF[key]], limits[key]
     return (N / (tests(p)["noise_share"] * b)) ** 2
 
 
 def test_method(key: str, p: Parameters, limits: dict) -> dict:
-    """The test a supplier runs for row ``key``, ``limits`` the allocated limits (SI)."""
+    """The test a supplier runs for row ``key``: method, procedure, count or duration, acceptance.
+
+    Bias rows: turn-on repeatability in a multi-position static test; the gyro
+    scale factor and misalignment: a rate-table test; the accelerometer's: a
+    multi-position static test in gravity; the random walks: a static log for the
+    Allan variance read at τ = 1 h; the bias instabilities: a static log resolving
+    the Allan deviation's Gauss–Markov peak at τ = x*·τ_c; the errors at the loss:
+    runs of the declared aided phase. The sensor tests are run at the lowest, 25 °C
+    and the highest temperature of ``tests``.
+
+    Parameters
+    ----------
+    key : str
+        A row: deterministic, random or ``initial.*``.
+    p : Parameters
+        The frozen parameter set (SI units), with its ``tests`` section.
+    limits : dict
+        The limits in the declared statistic (maxima or 1σ) by row, SI (the allocated
+        bounds of :func:`budget.bounds` or :func:`probability.sigmas`); read for the bias
+        rows only, which also need their noise row (:func:`averaging_time`).
+
+    Returns
+    -------
+    dict
+        ``method``, ``procedure`` and ``acceptance`` (str; the acceptance in the requirement's
+        statistic); with ``count`` (int: turn-ons or runs, :func:`turn_on_count`) for the
+        static, rate-table and aided-phase tests, ``averaging_time_s`` [s] for the bias rows,
+        and ``duration_s`` (the log length [s], :func:`allan_length`) and ``tau_s`` (the τ
+        read [s]) for the Allan logs.
+
+    Raises
+    ------
+    KeyError
+        When ``key`` is not a row.
+    ParameterError
+        When ``p`` has no ``tests`` section.
+    ValueError
+        When no turn-on count reaches the resolution (:func:`turn_on_count`).
+    """
     t = tests(p)
     n = turn_on_count(t["confidence"], t["resolution"])
     share = t["noise_share"]
@@ -220,7 +400,36 @@ def _duration(T: float) -> str:
 
 
 def definition(key: str, p: Parameters, limits: dict) -> dict:
-    """Everything a supplier reads of row ``key`` besides the limit: see the module docstring."""
+    """Everything a supplier reads of row ``key``: figure, statistic, conditions, limit, test.
+
+    See the module docstring for what each entry means.
+
+    Parameters
+    ----------
+    key : str
+        A row: deterministic, random or ``initial.*`` (a key of :data:`FIGURE`).
+    p : Parameters
+        The frozen parameter set (SI units), with its ``tests`` section.
+    limits : dict
+        The limits in the declared statistic by row, SI (as :func:`test_method`).
+
+    Returns
+    -------
+    dict
+        ``figure`` (:data:`FIGURE`); ``standard`` (IEEE Std 952-1997 for the gyros, IEEE Std
+        1293-1998 for the accelerometers, else "integration requirement (not a sensor
+        figure)"); ``kind`` (``"sensor"`` or ``"integration"``); ``statistic``
+        (:func:`statistic`); ``conditions`` (:func:`conditions`); ``limit`` (``limits[key]``,
+        in the row's SI unit); ``test`` (:func:`test_method`); and, for the misalignment rows,
+        ``reference_frame`` (:data:`REFERENCE_FRAME`).
+
+    Raises
+    ------
+    KeyError
+        When ``key`` is not a key of :data:`FIGURE` or of ``limits``.
+    ParameterError
+        When ``p`` has no ``tests`` section.
+    """
     sensor = key.split(".")[0]
     out = {"figure": FIGURE[key],
            "standard": STANDARD.get(sensor, "integration requirement (not a sensor figure)"),

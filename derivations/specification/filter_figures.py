@@ -75,7 +75,18 @@ def gauss_markov_factors() -> dict:
     """c (IEEE floor factor), p and x* (the Gauss–Markov peak), σ/B = c/p.
 
     Derived by SymPy once per package version and kept in the derivation
-    cache: a warm command-line call derives nothing."""
+    cache: a warm command-line call derives nothing.
+
+    Returns
+    -------
+    dict
+        ``c``: the IEEE Std 952 bias-instability factor √(2 ln 2/π) ≈ 0.664 [1]
+        (:func:`derivations.theory.allan.bias_instability_factor`); ``peak``: p, the
+        peak of a Gauss–Markov process's Allan deviation per σ [1]; ``x_star``: x*, the
+        averaging time of that peak per correlation time, τ/τ_c [1]
+        (:func:`derivations.theory.allan.gauss_markov_peak`); ``sigma_per_B``: c/p [1],
+        the Gauss–Markov σ per datasheet bias instability B.
+    """
     from ..theory import allan as AL
     c = float(AL.bias_instability_factor())
     x_star, peak = AL.gauss_markov_peak()
@@ -83,7 +94,27 @@ def gauss_markov_factors() -> dict:
 
 
 def rule(kind: str, statistic: str = "1 sigma") -> tuple[str, str]:
-    """(target, rule text) of a figure kind."""
+    """(target, rule text) of a figure kind.
+
+    Parameters
+    ----------
+    kind : str
+        The datasheet figure's kind (a spelling of
+        :data:`derivations.specification.products.KINDS`, or of :data:`GM_SIGMA`);
+        any other text is not a state of the filter.
+    statistic : str
+        The figure's statistic (``"1 sigma"``, ``"typical"``, ``"maximum"``, ``"limit"``,
+        ``"not stated"``); only a turn-on kind reads it (a maximum or limit is taken
+        as 1σ, said in the rule).
+
+    Returns
+    -------
+    tuple of (str, str)
+        The target field of :class:`~derivations.specification.aided.SensorModel`
+        (``"bias"`` for :data:`TURN_ON`, ``"gm_sigma"`` for :data:`IN_RUN` and
+        :data:`GM_SIGMA`, ``"noise"`` for :data:`WHITE`) or ``"not a state"``, and the
+        rule in words.
+    """
     if kind in TURN_ON:
         extra = " (a maximum or limit is taken as 1σ: conservative)" \
             if statistic in ("maximum", "limit") else ""
@@ -103,9 +134,35 @@ def convert(figures: dict, p: Parameters, name: str = "IMU",
             tau_min: dict | None = None) -> tuple[IMUModel, list]:
     """The IMU model of a product's figures and how each figure entered it.
 
-    ``figures``: ``{row: products.Figure}`` (a product's ``figures``), or
-    ``{row: (SI value, kind, statistic)}``. ``tau_min``: optional averaging
-    time [s] of the Allan minimum per sensor (``{"gyro": ..., "accel": ...}``).
+    A figure's target is chosen by its kind (:func:`rule`), not by its row; an
+    in-run bias instability B becomes σ = (c/p)·B (:func:`gauss_markov_factors`),
+    every other figure enters as it is. A row not published is zero in the model.
+
+    Parameters
+    ----------
+    figures : dict
+        ``{row: products.Figure}`` (a product's ``figures``), or
+        ``{row: (SI value, kind, statistic)}``; rows are keys of :data:`ROW_FIELD` or
+        :data:`NOT_STATES`, values in the row's SI unit (bias [rad/s | m/s²], bias
+        instability [rad/s | m/s²], ARW [rad/√s], VRW [m/s/√s], scale factor [1],
+        misalignment [rad]).
+    p : Parameters
+        The parameter set: ``random_tau_gyro`` and ``random_tau_accel`` [s] give a
+        Gauss–Markov row's τ_c where ``tau_min`` does not.
+    name : str
+        The model's name, for tables (default ``"IMU"``).
+    tau_min : dict, optional
+        Averaging time [s] of the Allan minimum per sensor (``{"gyro": ..., "accel":
+        ...}``); a given one sets τ_c = τ_min/x*. None: the parameter file's τ_c.
+
+    Returns
+    -------
+    tuple of (IMUModel, list of Conversion)
+        The :class:`~derivations.specification.aided.IMUModel` (SI: ``bias`` 1σ
+        [rad/s | m/s²], ``noise`` N [rad/√s | m/s/√s], ``gm_sigma`` stationary 1σ
+        [rad/s | m/s²], ``gm_tau`` [s]), and one :class:`Conversion` per row of
+        :data:`ROW_FIELD` then :data:`NOT_STATES` (``figure``, ``value`` SI, None where
+        not published or not a state; ``factor`` [1]; ``field`` the model field set).
     """
     gm = gauss_markov_factors()
     fields = {"gyro": {}, "accel": {}}
@@ -142,7 +199,28 @@ def convert(figures: dict, p: Parameters, name: str = "IMU",
 
 
 def for_product(name: str, p: Parameters, path=None) -> tuple[IMUModel, list]:
-    """:func:`convert` for a product of ``products.yml`` (by name)."""
+    """:func:`convert` for a product of ``products.yml`` (by name).
+
+    Parameters
+    ----------
+    name : str
+        The product's ``name``, or ``"manufacturer name"``.
+    p : Parameters
+        The parameter set (as :func:`convert` reads it; no ``tau_min`` is given).
+    path : str or pathlib.Path, optional
+        The products file; None (default): ``products.yml`` at the repository root.
+
+    Returns
+    -------
+    tuple of (IMUModel, list of Conversion)
+        As :func:`convert`, the model named ``"manufacturer name"``.
+
+    Raises
+    ------
+    ProductError
+        The product is not in the file, or the file is malformed
+        (:func:`derivations.specification.products.load`).
+    """
     from . import products
     for prod in products.load(path):
         if name in (prod.name, f"{prod.manufacturer} {prod.name}"):

@@ -1,56 +1,28 @@
 """A static IMU log read as the filter's figures: Allan deviation (allantools) and its fit.
 
-The log format
---------------
-A CSV text file (UTF-8, comma-separated, one header line, then one row per
-sample) with exactly these columns, in any order, each optionally followed by
-its unit in brackets (``gyro_x [deg/s]``; without one the SI unit is assumed):
+It holds the log's reading and writing (:func:`read_log`, a :class:`Log`; :func:`write_log`;
+:func:`simulate`, a log of known noise), the Allan deviation and its fit (:func:`allan`,
+:func:`fit_channel` and :func:`fit_log`, a :class:`ChannelFit` per channel;
+:func:`replicate_basis`, the bootstrap's replicates; :func:`factors`), what a log gives
+(:func:`figures`, the worst axis of each sensor; :func:`assess`, the data of ``predict
+--log``; :func:`shown`, a coefficient in its datasheet unit) and :func:`judge` (the log
+against the requirements a static log tests).
 
-==========  ==========  ===============================================
-column      SI unit     what
-==========  ==========  ===============================================
-time        s           sample time, increasing, uniform step (≤ 1 % jitter)
-gyro_x/y/z  rad/s       angular rate about the sensor's x, y, z axes
-accel_x/y/z m/s^2       specific force along them
-==========  ==========  ===============================================
+Key facts: a log is CSV text (UTF-8, one header line) with the columns ``time`` [s],
+``gyro_x/y/z`` [rad/s] and ``accel_x/y/z`` [m/s²] in any order, each optionally with its
+unit in brackets (``gyro_x [deg/s]``, read by pint, of the column's dimension); uniformly
+sampled (step within :data:`JITTER` of the median), at least :data:`MIN_SAMPLES` samples.
+Anything else is refused with a one-line :class:`LogError` (the command line's exit 2). The
+unit is static on a bench: each channel's mean (turn-on bias, Earth rate, gravity) is
+removed. Each channel is fitted with σ²(τ) = N²/τ + (c·B)² + K²·τ/3, c = √(2 ln 2/π) (IEEE
+Std 952), by weighted non-negative least squares at octave τ from :data:`FIRST_M` samples:
+N [rad/√s | m/s/√s], B [rad/s | m/s²], K [rad/s/√s | m/s²/√s], each with a
+:data:`CONFIDENCE` (95 %) interval from a parametric bootstrap of :data:`REPLICATES` logs; a
+term that dominates fewer than two points is *not resolved* (interval [0, u]). A bias
+instability B enters the filter as a Gauss–Markov σ = (c/p)·B
+(:mod:`derivations.specification.filter_figures`).
 
-The unit is read by pint (``deg/s``, ``deg/hour``, ``g0``, ``mg0``, ``ft/s^2`` ...)
-and must have the column's dimension. The unit is static on a bench: its
-rate and specific force are the Earth rate and gravity plus the sensor errors;
-the mean is removed (it is the turn-on bias of this run and the constant
-inputs, not noise). A file that is a directory, binary, not UTF-8, misses a
-column, holds a non-numeric or non-finite value, is not uniformly sampled or
-is shorter than :data:`MIN_SAMPLES` samples is refused with one line
-(:class:`LogError`).
-
-The fit
--------
-For each channel allantools computes the overlapping Allan deviation
-(``allantools.oadev``) at octave-spaced averaging times, and the three
-IEEE Std 952 terms are fitted to the Allan variance,
-σ²(τ) = N²/τ + (c·B)² + K²·τ/3, with c = √(2 ln 2/π) and all three
-coefficients derived in :mod:`derivations.theory.allan`: angle (velocity)
-random walk N, bias instability B, rate random walk K. The fit is weighted
-least squares with non-negative coefficients (``scipy.optimize.nnls``),
-weights from each point's equivalent degrees of freedom (Greenhall's edf,
-``allantools.edf_greenhall``, for the noise type that dominates at that τ),
-iterated. The first four octaves (τ < 16 sample intervals) are left out: there
-a sampled flicker process and a logger's anti-aliasing filter depart from
-the continuous-time model (for allantools' own flicker generator the Allan
-variance at 1, 2, 4 samples is 44 %, 15 %, 5 % above the flat level).
-
-The intervals
--------------
-The points of an overlapping Allan curve are correlated, so intervals from
-the points' chi-square laws alone are too narrow. The intervals here are a
-parametric bootstrap: replicate logs of the same length and rate are drawn
-from the fitted model with allantools' power-law noise generator (Kasdin &
-Walter's method, ``allantools.Noise``), analysed the same way, and the
-interval of each coefficient is its estimate times exp(±z·s), s the standard
-deviation of the logarithm of the replicates' estimates. A term that does not
-dominate the curve at two or more of the fitted points is *not resolved* by
-the log; its interval is [0, u], u the largest value its term alone can take
-under the upper chi-square bound of every point.
+The method in detail: docs/modules/specification_imu_log.md.
 """
 from __future__ import annotations
 
@@ -124,7 +96,32 @@ def _unit_factor(col: str, unit_text: str | None, where: str) -> float:
 
 
 def read_log(path) -> Log:
-    """Read and check a static IMU log (format in the module docstring)."""
+    """Read and check a static IMU log (format in the module docstring).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file.
+
+    Returns
+    -------
+    Log
+        ``source`` the path as given (str); ``time`` (n,) the sample times [s]; ``rate``
+        the sampling rate [Hz], 1 over the median step; ``data`` ``{channel: (n,)}`` the
+        six channels of :data:`CHANNELS` in SI (gyros [rad/s], accelerometers [m/s²]), as
+        read (the mean not removed).
+
+    Raises
+    ------
+    LogError
+        One line naming the file: it is missing, a directory, not a regular file, larger
+        than :data:`MAX_FILE_BYTES` (2 GiB), unreadable, binary (a NUL byte in its first
+        MiB), not UTF-8 or empty; a header column is not one of :data:`COLUMNS`, is given
+        twice, or has a unit pint does not know or of another dimension; a column is
+        missing; the rows are not a CSV table of the header's columns; a value is not a
+        finite number; there are fewer than :data:`MIN_SAMPLES` samples; the time does not
+        increase, or a step departs from the median by more than :data:`JITTER` (1 %).
+    """
     import pandas as pd
     where = f"log {path}"
     p = Path(path)
@@ -199,7 +196,23 @@ def read_log(path) -> Log:
 
 
 def write_log(path, time, data: dict, units: dict | None = None) -> None:
-    """Write a log in the format above (SI, or ``units`` per column: factor from SI, label)."""
+    """Write a log in the format above (SI, or ``units`` per column: factor from SI, label).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file written (UTF-8 text, replaced if it exists).
+    time : array_like
+        ``(n,)``: the sample times [s], written as given.
+    data : dict
+        ``{channel: (n,)}`` for each channel of :data:`CHANNELS`, SI (gyros [rad/s],
+        accelerometers [m/s²]).
+    units : dict or None
+        ``{column: (factor, label)}``: a channel is written as its SI value times
+        ``factor``, its header as ``"name [label]"`` (e.g. ``{"gyro_x": (180 / math.pi,
+        "deg/s")}``); a ``"time"`` entry labels the header only (its factor is not
+        applied: the times are written as given). None (default): every column in SI.
+    """
     cols = ["time"] + list(CHANNELS)
     units = units or {}
     heads = [c if c not in units else f"{c} [{units[c][1]}]" for c in cols]
@@ -228,6 +241,17 @@ def _factors():
 
 @lru_cache(maxsize=None)
 def factors():
+    """The factors of the fitted Allan variance σ²(τ) = kw·N²/τ + c²·B² + kr·K²·τ, derived.
+
+    From the PSD integrals of :mod:`derivations.theory.allan` (SymPy), kept in the process.
+
+    Returns
+    -------
+    tuple
+        ``(c, kw, kr)`` (floats): c = √(2 ln 2/π) ≈ 0.664, the IEEE 952 bias-instability
+        factor (σ/B of the flicker floor); kw = 1, the white term's σ²·τ/N²; kr = 1/3, the
+        rate random walk's σ²/(K²·τ).
+    """
     return _factors()
 
 
@@ -235,6 +259,21 @@ def allan(y: np.ndarray, rate: float):
     """Overlapping Allan deviation of a rate signal (allantools), octave τ from FIRST_M samples.
 
     Returns ``(taus [s], adev, m)``.
+
+    Parameters
+    ----------
+    y : ndarray
+        ``(n,)``: one channel's samples, a rate signal (frequency data) in SI (gyro
+        [rad/s], accelerometer [m/s²]); its mean is removed.
+    rate : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    tuple
+        ``(taus, adev, m)``: the averaging times [s] m/rate; the overlapping Allan
+        deviation at each (``allantools.oadev``) [unit of ``y``]; the averaging factors m
+        (int): the octaves 2^k from :data:`FIRST_M` (16) up to n/4 samples.
     """
     import allantools
     n = len(y)
@@ -285,9 +324,31 @@ def replicate_basis(n: int, rate: float, replicates: int = REPLICATES, seed: int
     """Allan variances of unit-coefficient replicate noises (allantools' Kasdin generator).
 
     For each replicate: the Allan variances of a white (N = 1), a flicker (B = 1)
-    and a rate-random-walk (K = 1) series and of their pairwise sums, so that the
-    Allan variance of N·w + B·f + K·r is a quadratic form in (N, B, K).
-    Returns ``(taus, m, array (replicates, 6, len(taus)))``.
+    and a rate-random-walk (K = 1) series and their pairwise cross terms (from the
+    Allan variances of their pairwise sums), so that the Allan variance of
+    N·w + B·f + K·r is a quadratic form in (N, B, K).
+    Returns ``(taus, m, array (replicates, 6, len(taus)))``. Cached on disk.
+
+    Parameters
+    ----------
+    n : int
+        Samples of each replicate series (the log's length).
+    rate : float
+        Sampling rate [Hz].
+    replicates : int
+        Number of replicates (default :data:`REPLICATES`, 48).
+    seed : int
+        Seed of NumPy's global generator, which allantools' ``Noise`` draws from (default
+        952; the generator's state is restored afterwards).
+
+    Returns
+    -------
+    tuple
+        ``(taus, m, basis)``: ``taus`` [s] and ``m`` as :func:`allan`'s; ``basis``
+        (replicates, 6, len(taus)): per replicate the Allan variances a_w, a_f, a_r of the
+        unit white, flicker and rate-random-walk series (per unit SI coefficient squared),
+        then the cross terms c_wf, c_wr, c_fr (e.g. c_wf = (AVAR(w + f) − a_w − a_f)/2), so
+        that AVAR(N·w + B·f + K·r) = N²a_w + B²a_f + K²a_r + 2NB·c_wf + 2NK·c_wr + 2BK·c_fr.
     """
     import allantools
     tau0 = 1.0 / rate
@@ -332,8 +393,8 @@ class ChannelFit:
 
     ``N`` [rad/√s | m/s/√s], ``B`` [rad/s | m/s²], ``K`` [rad/s/√s | m/s²/√s];
     ``interval[name] = (lo, hi)``; ``resolved[name]`` whether the log resolves
-    the term; ``taus``, ``adev``, ``adev_lo``/``adev_hi`` (the points' 95 %
-    chi-square intervals), ``model`` the fitted deviation.
+    the term; ``taus``, ``adev``, ``adev_lo``/``adev_hi`` (the points' chi-square
+    intervals at ``confidence``, 95 % by default), ``model`` the fitted deviation.
     """
 
     channel: str
@@ -352,7 +413,39 @@ class ChannelFit:
 
 def fit_channel(y, rate: float, channel: str = "", confidence: float = CONFIDENCE,
                 replicates: int = REPLICATES) -> ChannelFit:
-    """Fit N, B, K to one channel with bootstrap intervals (module docstring)."""
+    """Fit N, B, K to one channel with bootstrap intervals (module docstring).
+
+    Parameters
+    ----------
+    y : ndarray
+        ``(n,)``: one channel's samples in SI (gyro [rad/s], accelerometer [m/s²]).
+    rate : float
+        Sampling rate [Hz].
+    channel : str
+        The channel's name, kept in the result (e.g. ``"gyro_x"``; default ``""``).
+    confidence : float
+        Coverage of the intervals, in (0, 1) (default :data:`CONFIDENCE`, 0.95).
+    replicates : int
+        Replicate logs of the bootstrap (default :data:`REPLICATES`, 48).
+
+    Returns
+    -------
+    ChannelFit
+        ``N`` [rad/√s | m/s/√s], ``B`` [rad/s | m/s²], ``K`` [rad/s/√s | m/s²/√s], the
+        fitted coefficients (≥ 0); ``interval`` ``{name: (lo, hi)}`` at ``confidence``, in
+        the same units: for a resolved term with at least three positive replicate
+        estimates the estimate times exp(±z·s) (lo 0 when fewer than ``confidence`` of the
+        replicates are positive), else [0, u]; ``resolved`` ``{name: bool}`` (the term
+        dominates at two or more points and is positive); ``taus`` [s]; ``adev`` the
+        points and ``adev_lo``, ``adev_hi`` their chi-square interval at ``confidence``
+        (Greenhall's edf), ``model`` the fitted deviation at ``taus`` [unit of ``y``];
+        ``channel``; ``confidence``.
+
+    Raises
+    ------
+    ValueError
+        The replicates' τ grid differs from the log's (an internal inconsistency).
+    """
     import allantools
     from scipy.stats import norm
     n = len(y)
@@ -394,7 +487,21 @@ def fit_channel(y, rate: float, channel: str = "", confidence: float = CONFIDENC
 
 
 def fit_log(log: Log, **kw) -> dict:
-    """``{channel: ChannelFit}`` for the six channels of ``log``."""
+    """``{channel: ChannelFit}`` for the six channels of ``log``.
+
+    Parameters
+    ----------
+    log : Log
+        A log of :func:`read_log` (SI samples, rate [Hz]).
+    **kw : dict
+        ``confidence`` and ``replicates``, passed to :func:`fit_channel`.
+
+    Returns
+    -------
+    dict
+        ``{channel: ChannelFit}`` for each channel of :data:`CHANNELS` (SI, as
+        :func:`fit_channel`'s).
+    """
     return {c: fit_channel(log.data[c], log.rate, c, **kw) for c in CHANNELS}
 
 
@@ -404,8 +511,24 @@ ROWS = {"gyro.arw": ("gyro", "N"), "gyro.bias_instability": ("gyro", "B"),
 
 
 def figures(fits: dict) -> dict:
-    """The worst axis of each sensor: ``{row: (value, (lo, hi), axis)}`` (SI), plus the
-    rate random walks as ``gyro.rrw`` and ``accel.rrw``."""
+    """The worst axis of each sensor: ``{row: (value, (lo, hi), axis, resolved)}`` (SI), plus
+    the rate random walks as ``gyro.rrw`` and ``accel.rrw``.
+
+    Parameters
+    ----------
+    fits : dict
+        ``{channel: ChannelFit}`` of every channel of :data:`CHANNELS` (:func:`fit_log`).
+
+    Returns
+    -------
+    dict
+        For each row of :data:`ROWS` (``gyro.arw`` and ``accel.vrw``: N;
+        ``gyro.bias_instability`` and ``accel.bias_instability``: B) and for ``gyro.rrw``
+        and ``accel.rrw`` (K): ``(value, (lo, hi), axis, resolved)``, the axis whose fitted
+        coefficient is the largest of the sensor's three (its channel name), that
+        coefficient and its interval in SI (N [rad/√s | m/s/√s], B [rad/s | m/s²], K
+        [rad/s/√s | m/s²/√s]), and whether the log resolves it.
+    """
     out = {}
     for row, (sensor, name) in list(ROWS.items()) + [("gyro.rrw", ("gyro", "K")),
                                                      ("accel.rrw", ("accel", "K"))]:
@@ -427,6 +550,32 @@ def simulate(n: int, rate: float, gyro: tuple, accel: tuple, seed: int = 1,
     accelerometer gravity (constants; the fit removes the mean).
 
     Returns ``(time, data)`` for :func:`write_log`.
+
+    Parameters
+    ----------
+    n : int
+        Number of samples.
+    rate : float
+        Sampling rate [Hz].
+    gyro : tuple
+        ``(N, B, K)`` of every gyro: N [rad/√s], B [rad/s], K [rad/s/√s]; a zero term is
+        left out.
+    accel : tuple
+        ``(N, B, K)`` of every accelerometer: N [m/s/√s], B [m/s²], K [m/s²/√s].
+    seed : int
+        Seed of NumPy's global generator, which allantools' ``Noise`` draws from (default
+        1; the generator's state is restored afterwards).
+    gravity : float
+        Gravity [m/s²] (default standard gravity), subtracted from ``accel_z``: the static
+        specific force along a z axis pointing down.
+    earth_rate : float
+        Earth rate [rad/s] (default :data:`EARTH_RATE`), added to ``gyro_z``.
+
+    Returns
+    -------
+    tuple
+        ``(time, data)``: ``time`` (n,) the times k/rate [s]; ``data`` ``{channel: (n,)}``
+        for each channel of :data:`CHANNELS`, SI (gyros [rad/s], accelerometers [m/s²]).
     """
     import allantools
     import sympy as sp
@@ -472,7 +621,29 @@ _SI = {("gyro", "N"): "rad/s**0.5", ("gyro", "B"): "rad/s", ("gyro", "K"): "rad/
 
 
 def shown(sensor: str, coef: str, value: float) -> str:
-    """A coefficient in its datasheet unit, three significant figures, no e-notation."""
+    """A coefficient in its datasheet unit, three significant figures, no e-notation.
+
+    Parameters
+    ----------
+    sensor : str
+        ``"gyro"`` or ``"accel"``.
+    coef : str
+        ``"N"``, ``"B"`` or ``"K"``.
+    value : float
+        The coefficient in SI: gyro N [rad/√s], B [rad/s], K [rad/s/√s]; accelerometer N
+        [m/s/√s], B [m/s²], K [m/s²/√s].
+
+    Returns
+    -------
+    str
+        The value and its label in the unit of :data:`DISPLAY`: gyro °/√h, °/h, °/h/√h;
+        accelerometer m/s/√h, µg, µg/√h (e.g. ``"0.15 °/√h"``).
+
+    Raises
+    ------
+    KeyError
+        ``(sensor, coef)`` not one of the pairs above.
+    """
     from .params import Q_
     from .random_rows import _fmt
     unit, label = DISPLAY[(sensor, coef)]
@@ -486,6 +657,35 @@ def assess(path, p) -> dict:
     resolved, display}}}, "rows": {row: {...}}}`` (SI). Each random row takes the
     worst axis; the bias instability enters the row as the filter sees it
     (:mod:`derivations.specification.filter_figures`: σ = (c/p)·B).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The log (CSV, the format of :func:`read_log`).
+    p : Parameters
+        The parameter set: ``random_reading`` (the factor k), ``outage`` [s], ``delta_r``
+        [m], the random rows' correlation times [s], ``radius`` [m], ``gravity`` [m/s²].
+
+    Returns
+    -------
+    dict
+        ``"log"``: ``source``, ``samples``, ``rate_hz`` [Hz], ``duration_s`` [s] (last
+        minus first time), ``confidence`` (:data:`CONFIDENCE`). ``"channels"``: per
+        channel, for N, B, K: ``value`` and ``interval`` [lo, hi] (SI, as
+        :class:`ChannelFit`), ``resolved``, ``display`` and ``interval_display`` (the
+        datasheet unit, :func:`shown`). ``"rows"``: per row of :data:`ROWS`, at its worst
+        axis (:func:`figures`): ``axis``, ``fitted``, ``interval`` and ``resolved`` (SI
+        coefficient N or B); ``model`` the figure as the filter takes it (N, or σ = (c/p)·B
+        [rad/s | m/s²] for a bias instability; a term the log does not resolve at its
+        upper bound); ``bound`` the row's single-error bound
+        (:func:`derivations.specification.random_rows.bound`, SI); ``k_sigma_m`` k·σ_r at
+        t = outage [m] with that model figure; ``share_of_delta_r`` k·σ_r/δr;
+        ``display``, ``model_display``, ``bound_display`` in the datasheet unit.
+
+    Raises
+    ------
+    LogError
+        The log cannot be read (:func:`read_log`; one line).
     """
     from . import random_rows as RR
     from .filter_figures import gauss_markov_factors

@@ -1,46 +1,26 @@
 """The errors left at the loss of GNSS as responses: heading and velocity at the loss.
 
-The aided filter hands the outage a state that is not perfect
-(:mod:`derivations.specification.aided`): a heading error δψ₀ and a horizontal
-velocity error δv₀ at the loss. This module gives their per-unit responses
-along any flight of the envelope (:class:`derivations.specification.envelope.Flight`),
-in the same form as the envelope's rows, so that they can join the joint
-budget as rows ``initial.heading`` (per radian) and ``initial.velocity`` (per
-m/s):
+The aided filter (:mod:`derivations.specification.aided`) hands the outage a heading error
+δψ₀ and a horizontal velocity error δv₀. This module gives their per-unit responses along any
+flight of the envelope, in the envelope's form, so that they join the joint budget as rows
+``initial.heading`` (one axis, per rad) and ``initial.velocity`` (axes N1, E1, per m/s):
+:func:`response` (the book's model, or with the Earth rates), :func:`rows` (in the budget's
+model, :data:`EARTH`; cached), :func:`envelope_bounds` and :func:`bound` (the single-error
+bounds over the envelope, :class:`InitialBound`), :func:`disc_peak` (a velocity error in any
+direction); and the tools :func:`sample` (a flight on the envelope's grid),
+:func:`step_matrices` (the navigation block's transition matrices along any motion) and
+:func:`expm_batched` (the exponentials of a stack of matrices).
 
-    response(flight, p).rows["initial.heading"]   # (1, T, 2): δr (N1, E1) per rad
-    response(flight, p).rows["initial.velocity"]  # (2, T, 2): per m/s along N1, along E1
+Key facts: SI units; a response is δr (N1, E1) [m per rad, m per m/s], shape (n_axes, T, 2),
+on the envelope's grid t = k·dt from the loss (default dt :data:`envelope.DT`). The book's
+model (``earth=False``): δr = δv₀·sin νt/ν in each channel, and the heading's forcing
+δψ₀·(−f_E, f_N) convolved with it (zero in straight flight). ``earth=True``: the derived
+navigation block with the Earth and transport rates and the Coriolis term, heading north at
+``p.latitude``; the budget takes it for both rows (:data:`EARTH`). Signs: errors computed
+minus true, ψ_U > 0 a computed heading to the right of the true one; a row's worst case is
+over its axes' signs (a box for ``initial.velocity``; :func:`disc_peak` gives the disc).
 
-on the envelope's time grid (:func:`derivations.specification.envelope.response`
-samples the same flight the same way; tested).
-
-The book's model (``earth=False``, the default), derived
-----------------------------------------------------------
-* velocity: the channel's response to an initial velocity error, by dsolve
-  (:func:`derivations.theory.channel.velocity_step_response`): each horizontal
-  channel δr(t) = δv₀·h(t), h(t) = sin νt/ν, whatever the flight (in the
-  linear model a velocity error does not couple into the attitude);
-* heading: ψ_U stays constant with perfect gyros, and the derived velocity
-  equation couples it through the flight's specific force,
-  F = δψ₀·(−f_E, f_N) (:func:`derivations.theory.error_state.heading_forcing`),
-  so δr(t) = ∫₀ᵗ h(t − s)·F(s) ds (``scipy.signal.fftconvolve``). In straight
-  flight it is zero; a turn or a speed change releases it.
-
-With the Earth and transport rates (``earth=True``)
---------------------------------------------------
-The same errors propagated by the derived navigation model with the frame
-rate ω_in and the Coriolis term (:func:`derivations.theory.error_state.nav_block`,
-Φ = e^{F·dt} step by step), heading north at ``flight.latitude``: the heading
-error now also tilts the computed frame (−ω_in × ψ), which the book's model
-leaves out. :mod:`derivations.verification.initial_strapdown` compares both with
-the pyins strapdown integrator started with the error.
-
-Signs: δr, δv, δψ₀ are computed minus true; ψ_U > 0 is a computed heading to
-the right of the true one. A row's worst case is over the signs of its axes
-(as every envelope row). For ``initial.velocity`` each axis at ±b is a
-box |δv_N|, |δv_E| ≤ b; a velocity error of magnitude b in any direction
-(a disc) is the largest singular value of the (2, 2) map at each time:
-:func:`disc_peak`.
+The method in detail: docs/modules/specification_initial_errors.md.
 """
 from __future__ import annotations
 
@@ -96,7 +76,35 @@ def _derived_disk():
 
 def sample(flight: Flight, p: Parameters, dt: float = DT):
     """The flight on the envelope's grid: ``(t, V, heading, roll, events)`` (the same
-    segments and tail as :func:`derivations.specification.envelope.response`)."""
+    segments and tail as :func:`derivations.specification.envelope.response`).
+
+    Parameters
+    ----------
+    flight : Flight
+        The envelope's flight (:class:`derivations.specification.envelope.Flight`): its
+        manoeuvres after ``flight.start`` [s] of straight flight, from ``flight.speed``
+        [m/s]; GNSS is lost at t = 0.
+    p : Parameters
+        The parameter set: the manoeuvre limits (``roll_rate`` [rad/s], ``acceleration``
+        [m/s²]), ``gravity`` [m/s²] (the turns' coordination), ``radius`` [m] (the Schuler
+        period) and ``outage`` [s].
+    dt : float
+        Time step [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    tuple
+        ``(t, V, heading, roll, events)``: the samples t = k·dt [s] of the flight and the
+        straight flight after it (at least T_S/2 + ``MARGIN_AFTER`` + dt past the last
+        manoeuvre, and past ``p.outage``); speed V [m/s]; heading [rad] from N1 towards
+        E1, 0 at the loss; roll (bank) [rad], positive in a right turn; ``events`` times
+        [s] (``manoeuvre_start``, ``manoeuvre_end`` when there are manoeuvres, ``end``).
+
+    Raises
+    ------
+    ValueError
+        A manoeuvre that cannot be flown (:func:`derivations.specification.envelope.segments`).
+    """
     from ..simulation import trajectories as tr
     segs = segments(flight, p, p.gravity)
     tail = p.schuler_period / 2 + MARGIN_AFTER + dt
@@ -106,7 +114,36 @@ def sample(flight: Flight, p: Parameters, dt: float = DT):
 
 
 def response(flight: Flight, p: Parameters, dt: float = DT, earth: bool = False) -> Response:
-    """δr(t) per unit initial heading error [m/rad] and per unit velocity error [m per m/s]."""
+    """δr(t) per unit initial heading error [m/rad] and per unit velocity error [m per m/s].
+
+    Parameters
+    ----------
+    flight : Flight
+        The envelope's flight (:class:`derivations.specification.envelope.Flight`): its
+        manoeuvres after ``flight.start`` [s] of straight flight, from ``flight.speed``
+        [m/s]; GNSS is lost at t = 0.
+    p : Parameters
+        The parameter set: as :func:`sample`; with ``earth`` also ``latitude`` [rad].
+    dt : float
+        Time step [s] (default :data:`envelope.DT`, 2 s).
+    earth : bool
+        The derived navigation model with the Earth and transport rates and the Coriolis
+        term, heading north at ``p.latitude`` (default False: the book's model).
+
+    Returns
+    -------
+    Response
+        ``time`` the samples of :func:`sample` [s since the loss]; ``rows``
+        ``{"initial.heading": (1, T, 2), "initial.velocity": (2, T, 2)}``: δr (N1, E1)
+        [m per rad] for δψ₀ = 1 rad (computed heading to the right), and [m per m/s] for
+        δv₀ = 1 m/s along N1 (first axis) and along E1 (second); ``events`` as
+        :func:`sample`'s; ``earth``; ``flight``.
+
+    Raises
+    ------
+    ValueError
+        A manoeuvre that cannot be flown (:func:`derivations.specification.envelope.segments`).
+    """
     t, V, hd, roll, events = sample(flight, p, dt)
     if earth:
         return _earth_response(flight, p, dt, t, V, hd, roll, events)
@@ -144,7 +181,23 @@ def expm_batched(A: np.ndarray) -> np.ndarray:
     ``scipy.linalg.expm`` takes a stack too, but loops over it matrix by matrix:
     for the errors at the loss, thousands of 7×7 steps a flight, that loop was the
     largest part of a changed file's ``table`` (benchmarks/bench_initial.py). Within
-    2e-15 of scipy's on the book's steps (tests/test_initial_errors.py)."""
+    2e-15 of scipy's on the book's steps (tests/test_initial_errors.py).
+
+    Parameters
+    ----------
+    A : ndarray
+        ``(k, n, n)``: k square matrices (any k, zero included).
+
+    Returns
+    -------
+    ndarray
+        ``(k, n, n)``: e^A of each matrix, in float.
+
+    Raises
+    ------
+    ValueError
+        ``A`` is not a stack of square matrices (three axes, the last two equal).
+    """
     A = np.asarray(A, dtype=float)
     if A.ndim != 3 or A.shape[1] != A.shape[2]:
         raise ValueError(f"expm_batched: a stack of square matrices, not shape {A.shape}")
@@ -203,7 +256,36 @@ def step_matrices(V, hd, roll, p: Parameters, dt: float, expm=None):
     transport rates along a sampled motion (speed, heading, bank on t = k·dt, one
     flight): ``(Phi, inv)``, step k's matrix ``Phi[inv[k]]`` (the distinct steps'
     exponentials, by ``expm``: :func:`expm_batched` unless given). Any motion: an
-    envelope flight's or a real track's."""
+    envelope flight's or a real track's.
+
+    F is taken at each step's midpoint: heading and bank averaged, the level specific force
+    (a_N1, g, a_E1) from the velocity differences, ω_in = Ω + ρ and ω_c = 2Ω + ρ at the
+    constant latitude ``p.latitude``. One exponential is computed per run of consecutive
+    equal steps (a straight leg's steps repeat), so ``Phi`` holds one matrix per run.
+
+    Parameters
+    ----------
+    V : ndarray
+        ``(n,)``: speed [m/s] at t = k·dt.
+    hd : ndarray
+        ``(n,)``: heading [rad] from N1 towards E1 at the same times.
+    roll : ndarray
+        ``(n,)``: bank [rad] at the same times (positive in a right turn).
+    p : Parameters
+        The parameter set: ``latitude`` [rad], ``radius`` [m], ``gravity`` [m/s²].
+    dt : float
+        Time step of the samples [s].
+    expm : callable or None
+        ``expm(stack (m, 7, 7)) -> (m, 7, 7)``, the matrix exponential of a stack (e.g.
+        ``scipy.linalg.expm``); None (default): :func:`expm_batched`.
+
+    Returns
+    -------
+    tuple
+        ``(Phi, inv)``: ``Phi`` (m, 7, 7) the one-step transition matrices of the
+        navigation states (δr_N, δr_E, δv_N, δv_E, ψ_N, ψ_U, ψ_E; SI), one per run of
+        equal steps; ``inv`` (n − 1,) int, step k (from t_k to t_k+1) taking ``Phi[inv[k]]``.
+    """
     if expm is None:
         expm = expm_batched
     fn = _nav_block_numeric()
@@ -240,7 +322,23 @@ def _nav_block_numeric():
 def disc_peak(E: np.ndarray, mask: np.ndarray | None = None):
     """max over times of the largest singular value of a (2, T, 2) velocity response:
     the peak |δr| for an initial velocity error of magnitude 1 in any direction.
-    Returns ``(peak, time index)``."""
+    Returns ``(peak, time index)``.
+
+    Parameters
+    ----------
+    E : ndarray
+        ``(2, T, 2)``: δr (N1, E1) [m per m/s] for a unit velocity error along N1 (first
+        axis) and along E1 (second), e.g. ``rows(flight, p)["initial.velocity"]``.
+    mask : ndarray of bool or None
+        ``(T,)``: the times searched; None (default): every time.
+
+    Returns
+    -------
+    tuple
+        ``(peak, k)``: the largest horizontal |δr| [m per m/s of error magnitude] over the
+        directions of the error and the masked times, and the index k of its time
+        (``(-inf, 0)`` when the mask selects no time).
+    """
     M = np.transpose(E, (1, 2, 0))                          # (T, 2 out, 2 in)
     s = np.linalg.svd(M, compute_uv=False)[:, 0]
     if mask is not None:
@@ -278,6 +376,30 @@ def rows(flight: Flight, p: Parameters, dt: float = DT) -> dict:
     a flight on another step (:data:`envelope.FINE_DT`, asked of the governing
     flights only), is computed alone and kept in the process. The arrays are
     shared: read them, do not write them.
+
+    Parameters
+    ----------
+    flight : Flight
+        The envelope's flight (:class:`derivations.specification.envelope.Flight`): its
+        manoeuvres after ``flight.start`` [s] of straight flight, from ``flight.speed``
+        [m/s]; GNSS is lost at t = 0.
+    p : Parameters
+        The parameter set (the envelope's fields, ``gravity`` [m/s²], ``radius`` [m],
+        ``latitude`` [rad], ``outage`` [s]; δr and the margin are not read).
+    dt : float
+        Time step [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    dict
+        ``{"initial.heading": (1, T, 2), "initial.velocity": (2, T, 2)}``: δr (N1, E1) [m
+        per rad] and [m per m/s] (unit error along N1, then E1) on the grid of
+        :func:`sample`, in the model of :data:`EARTH`.
+
+    Raises
+    ------
+    ValueError
+        A manoeuvre that cannot be flown (:func:`derivations.specification.envelope.segments`).
     """
     import dataclasses
 
@@ -344,7 +466,27 @@ def _row_peaks(f: Flight, p: Parameters, dt: float) -> dict:
 def envelope_bounds(p: Parameters, dt: float = DT) -> dict:
     """``{(key, horizon): InitialBound}`` over every flight of :func:`envelope.flights`,
     the governing flight refined (:func:`envelope.refine_flight`) and evaluated again at
-    :data:`envelope.FINE_DT`; cached in the process and on disk, per metre of δr."""
+    :data:`envelope.FINE_DT`; cached in the process and on disk, per metre of δr.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: the envelope, the Earth, ``delta_r`` [m] and ``margin`` (a
+        fraction).
+    dt : float
+        Time step of the search [s] (default :data:`envelope.DT`, 2 s).
+
+    Returns
+    -------
+    dict
+        ``{(key, horizon): InitialBound}`` for each key of :data:`ROW_KEYS` and horizon of
+        :data:`envelope.HORIZONS` (``"worst"``, ``"outage"``): ``bound`` (1 − margin)·δr /
+        peak per unit and ``linear_bound`` δr / peak per unit (margin 0), [rad] for the
+        heading, [m/s] for the velocity; ``peak_per_unit`` [m per rad | m per m/s] (each
+        axis at its worst sign: the box, not the disc); ``governing`` the refined flight;
+        ``signs`` the worst signs of the row's axes (±1.0, the first +1); ``peak_time`` [s
+        after the loss]; ``flights`` how many flights were searched.
+    """
     import dataclasses
 
     from . import envelope as E
@@ -392,5 +534,26 @@ def _bounds_compute(p: Parameters, dt: float) -> dict:
 
 
 def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
-    """The single-error bound of an initial-error row over the envelope, SI."""
+    """The single-error bound of an initial-error row over the envelope, SI.
+
+    Parameters
+    ----------
+    key : str
+        The row: ``"initial.heading"`` or ``"initial.velocity"`` (:data:`ROW_KEYS`).
+    p : Parameters
+        The parameter set (the envelope, ``delta_r`` [m], ``margin``, ``horizon``).
+    horizon : str or None
+        ``"outage"`` or ``"worst"``; None (default): ``p.horizon``.
+
+    Returns
+    -------
+    float
+        (1 − margin)·δr over the largest peak per unit error: the heading error [rad] or
+        each axis's velocity error [m/s] (maximum, either sign) that alone keeps δr.
+
+    Raises
+    ------
+    KeyError
+        ``key`` not in :data:`ROW_KEYS`, or ``horizon`` not one of :data:`envelope.HORIZONS`.
+    """
     return envelope_bounds(p)[(key, horizon or p.horizon)].bound

@@ -33,7 +33,25 @@ __all__ = ["predict", "update", "discretise", "OneChannel", "one_channel", "aide
 
 
 def predict(x, P, Phi, Q):
-    """The prediction over one step: x⁻ = Φx, P⁻ = ΦPΦ^T + Q (^T: the transpose)."""
+    """The prediction over one step: x⁻ = Φx, P⁻ = ΦPΦ^T + Q (^T: the transpose).
+
+    Parameters
+    ----------
+    x : ndarray
+        ``(n,)``: the state estimate (SI, in the filter's state order).
+    P : ndarray
+        ``(n, n)``: its error covariance (SI).
+    Phi : ndarray
+        ``(n, n)``: the transition matrix Φ of the step.
+    Q : ndarray
+        ``(n, n)``: the process noise covariance of the step (SI).
+
+    Returns
+    -------
+    tuple
+        ``(x⁻, P⁻)``: the predicted state (n,) and covariance (n, n), in the units of
+        ``x`` and ``P``.
+    """
     return Phi @ x, Phi @ P @ Phi.T + Q
 
 
@@ -42,6 +60,30 @@ def update(x, P, z, H, R):
 
     The covariance is written in Joseph form, which stays symmetric and
     positive whatever the rounding of K.
+
+    Parameters
+    ----------
+    x : ndarray
+        ``(n,)``: the predicted state x⁻ (SI).
+    P : ndarray
+        ``(n, n)``: its covariance P⁻ (SI).
+    z : ndarray
+        ``(m,)``: the fix (the measurement), in the units of H·x.
+    H : ndarray
+        ``(m, n)``: the measurement matrix.
+    R : ndarray
+        ``(m, m)``: the covariance of the fix's noise v (e.g. diag of 1σ² per axis).
+
+    Returns
+    -------
+    tuple
+        ``(x⁺, P⁺, K)``: the updated state (n,), its covariance (n, n) in Joseph form,
+        symmetrised ((P + Pᵀ)/2), and the gain K = P⁻Hᵀ(HP⁻Hᵀ + R)⁻¹ (n, m).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        The innovation covariance HP⁻Hᵀ + R is singular.
     """
     S = H @ P @ H.T + R                     # the innovation's covariance
     K = np.linalg.solve(S, H @ P).T         # K = P H^T S⁻¹ (S and P symmetric)
@@ -55,6 +97,24 @@ def discretise(F, G, q, h):
     """Φ = e^{Fh} and Q = ∫₀ʰ e^{Fs} G diag(q) Gᵀ e^{Fᵀs} ds of one step (Van Loan, 1978).
 
     ``q``: the two-sided power spectral density of each noise. F (n, n), G (n, m).
+
+    Parameters
+    ----------
+    F : ndarray
+        ``(n, n)``: the continuous dynamics, dx/dt = F·x + G·w (SI).
+    G : ndarray
+        ``(n, m)``: the noise input matrix.
+    q : ndarray
+        ``(m,)``: the two-sided power spectral density of each white noise of w [(its
+        unit)²·s, e.g. N² in rad²/s for an ARW of density N rad/√s].
+    h : float
+        The step [s].
+
+    Returns
+    -------
+    tuple
+        ``(Phi, Q)``: the transition matrix e^{Fh} (n, n) and the process noise
+        covariance of the step (n, n), symmetrised, SI.
     """
     from scipy.linalg import expm
     n = F.shape[0]
@@ -91,6 +151,41 @@ def one_channel(p: Parameters, duration: float, fix_interval: float, sigma_p: fl
     ``sigma0`` = (δp, δv, α, b) [m, m/s, rad, m/s²]; noise densities N_a [m/s/√s],
     N_ω [rad/√s]. ``runs`` Monte Carlo runs of the truth (drawn from the same model)
     give the filter's actual errors. Φ and Q come from the derived closed forms.
+
+    The state is the book's north channel (:data:`derivations.theory.kalman_channel.STATE`):
+    position and velocity errors, tilt α and the accelerometer bias (a random constant).
+    One step per fix: the filter predicts over ``fix_interval`` and updates.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: ``gravity`` [m/s²] and ``radius`` [m] (the Schuler loop).
+    duration : float
+        Time filtered [s]; round(duration / fix_interval) steps.
+    fix_interval : float
+        Time between fixes, the filter's step [s].
+    sigma_p : float
+        1σ of the position fix's white noise [m].
+    sigma_v : float
+        1σ of the velocity fix's white noise [m/s].
+    sigma0 : tuple
+        Initial 1σ of (δp, δv, α, b) [m, m/s, rad, m/s²] (a diagonal P₀; the Monte Carlo
+        truth is drawn from it, the estimate starts at zero).
+    N_a : float
+        Accelerometer white-noise density (VRW) [m/s/√s] (default 0).
+    N_w : float
+        Gyro white-noise density (ARW) N_ω [rad/√s] (default 0).
+    runs : int
+        Number of Monte Carlo runs (default 0: the covariance only).
+    seed : int
+        Seed of the runs' random generator (``numpy.random.default_rng``; default 1).
+
+    Returns
+    -------
+    OneChannel
+        ``time`` (T,) [s], T = steps + 1; ``sigma`` (T, 4) the filter's 1σ of (δp, δv, α,
+        b) [m, m/s, rad, m/s²] after each step's update; ``errors`` (runs, T, 4) the
+        estimate minus the truth of each run, in the same units.
     """
     Phi_f, Q_f = TK.numeric_discrete()
     h = fix_interval
@@ -132,6 +227,35 @@ def aided_sigma(imu, p: Parameters, aided=None, earth: bool = True) -> tuple[np.
     :func:`derivations.specification.aided.analyse`; F and G are the derived
     ones (:func:`derivations.theory.error_state.numeric_model`); every step is
     :func:`discretise`, :func:`predict` and, at a fix, :func:`update`.
+
+    Parameters
+    ----------
+    imu : IMUModel
+        The gyros and accelerometers as the filter models them
+        (:class:`derivations.specification.aided.IMUModel`, SI).
+    p : Parameters
+        The parameter set: the flight (``speed`` [m/s], ``latitude`` [rad], ``radius`` [m],
+        ``gravity`` [m/s²], ``roll_rate`` [rad/s]) and the ``aided`` section.
+    aided : Aided or None
+        The aided phase instead of ``p.aided`` (SI); None (default): ``p.aided``.
+    earth : bool
+        Keep the Earth rate, transport rate and Coriolis term in F (default True);
+        False: the book's model.
+
+    Returns
+    -------
+    tuple
+        ``(time, sigma)``: ``time`` (T,) [s from the start of aiding], steps of at most
+        :data:`derivations.specification.aided.MAX_STEP`; ``sigma`` ``{state name: (T,)}``,
+        the filter's 1σ (after the update at a fix) of every state of
+        ``error_state.STATE_NAMES``, SI (δr [m], δv [m/s], ψ [rad], gyro biases [rad/s],
+        accelerometer biases [m/s²]).
+
+    Raises
+    ------
+    ParameterError
+        No ``aided`` section and no ``aided`` given, or a pattern that cannot be flown
+        (:func:`derivations.specification.aided.pattern`; one line).
     """
     from ..simulation import trajectories as tr
     from . import aided as AD

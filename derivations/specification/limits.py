@@ -93,8 +93,28 @@ class Estimate:
 
 
 def flight_durations(p: Parameters):
-    """(180° turn, speed change, Schuler period) durations [s] as pyins flies them;
-    the turn is None if it cannot be flown at this bank, roll rate and speed."""
+    """(180° turn, speed change, Schuler period) durations [s] as pyins flies them.
+
+    The turn is the coordinated 180° heading turn of
+    :func:`derivations.simulation.trajectories.turn` (roll-in and roll-out
+    included) and the speed change that of
+    :func:`derivations.simulation.trajectories.speed_change`, both with pyins' WGS 84
+    gravity at ``p.latitude`` and ``p.altitude`` (not ``p.gravity``).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: ``bank`` [rad], ``roll_rate`` [rad/s], ``speed`` [m/s],
+        ``delta_v`` [m/s], ``acceleration`` [m/s²], ``latitude`` [rad], ``altitude`` [m].
+
+    Returns
+    -------
+    tuple of (float or None, float, float)
+        The turn's duration [s] (None if the turn cannot be flown at this bank, roll
+        rate and speed: its roll-in and roll-out alone turn more than 180°), the speed
+        change's duration |dV|/acceleration [s], and the longer of the north and east
+        Schuler periods T_S [s] with the WGS 84 Earth.
+    """
     from ..simulation import trajectories as tr
     g = tr.gravity(p.latitude, p.altitude)
     try:
@@ -107,7 +127,29 @@ def flight_durations(p: Parameters):
 
 
 def check_flight(p: Parameters) -> None:
-    """Refuse a parameter set whose manoeuvres cannot be flown as the tables assume."""
+    """Refuse a parameter set whose manoeuvres cannot be flown as the tables assume.
+
+    Checks, in this order: the 180° turn can be flown; the turn and the speed
+    change each last at most :data:`MAX_MANOEUVRE_FRACTION` of T_S (both
+    checked whatever ``turns`` and ``speed_changes``); the simulated flight
+    north from ``flight.latitude`` (the outage, 2 × the 180° turn per turn, the speed
+    changes, T_S/2, :data:`MARGIN` and :data:`TAIL`, at ``p.speed``) stays within
+    :data:`MAX_LATITUDE_DEG`; ``p.speed + p.delta_v`` is inside the range of
+    ``flight.speed`` (:data:`~derivations.specification.params.SPEC`, 30 to 700 m/s).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (the manoeuvres, the flight, the outage, the Earth radius).
+
+    Raises
+    ------
+    LimitError
+        The first check that fails, in one line naming the field
+        (``manoeuvres.roll_rate``, ``manoeuvres.bank``, ``manoeuvres.acceleration``,
+        ``flight.latitude`` or ``manoeuvres.delta_v``) and what to change; a
+        :class:`~derivations.specification.params.ParameterError` (exit 2 at the command line).
+    """
     turn, change, ts = flight_durations(p)
     deg = 180 / math.pi
     if turn is None:
@@ -150,8 +192,26 @@ def check_model(p: Parameters) -> None:
 
     Each single-error bound (each error alone at the whole of δr) must imply a
     small attitude error (the drift over the outage, a misalignment, the tilt
-    g·α of an accelerometer bias) and a small scale factor; otherwise the
+    Δa/g of an accelerometer bias) and a small scale factor; otherwise the
     one-channel model's linearisation, and so the bound, does not apply.
+    Attitude errors and tilts are held to :data:`MAX_SMALL_ANGLE` [rad], scale
+    factors to :data:`MAX_SMALL_RATIO`. The random rows are held to the same
+    angle with their 1σ within the outage: angle random walk N·√t_out, gyro
+    bias instability σ·t_out, accelerometer bias instability σ/g. Computes the
+    envelope bounds (:func:`derivations.specification.spec.bound`, cached).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (``delta_r`` [m], ``outage`` [s], ``gravity`` [m/s²], the
+        envelope).
+
+    Raises
+    ------
+    LimitError
+        The first bound beyond the small-error model, in one line naming the fields
+        to change (``requirement.delta_r``, ``requirement.outage``); a
+        :class:`~derivations.specification.params.ParameterError` (exit 2 at the command line).
     """
     from . import random_rows as RR
     from . import spec
@@ -201,10 +261,30 @@ def estimate(p: Parameters, dt: float | None = None) -> Estimate:
     """Samples, time and memory of the strapdown verification (JSON output).
 
     The JSON verifies each row on its governing envelope flight
-    (:func:`derivations.verification.checks.governing_check`): at most six flights,
-    each with 24 single-axis runs, a reference and one all-axes run. The
-    longest flight is the outage's manoeuvres (at most the outage, plus one
-    turn and one speed change past its end) and T_S/2 + margin after them.
+    (:func:`derivations.verification.checks.governing_check`): the count takes
+    seven flights (the six rows' governing flights and the joint governing
+    flight), each with 24 single-axis runs, a reference and one all-axes run,
+    every one as long as the longest flight. The longest flight is the outage,
+    2 × the 180° turn's duration per allowed turn and one speed change per allowed
+    speed change, then T_S/2 + :data:`MARGIN` + :data:`TAIL` after them
+    (:func:`flight_durations`; a turn that cannot be flown counts 0 s).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (the outage, the manoeuvres, the flight).
+    dt : float, optional
+        Sampling step of the simulation [s]; None (default): :data:`SIMULATION_DT`
+        (0.1 s).
+
+    Returns
+    -------
+    Estimate
+        ``dt`` [s]; ``longest_samples`` (samples of the longest flight);
+        ``run_samples`` (summed over every pyins run); ``seconds`` (estimated run time
+        [s], :data:`SECONDS_PER_RUN_SAMPLE` per run-sample); ``bytes`` (estimated peak
+        memory [bytes], :data:`BASE_BYTES` + :data:`BYTES_PER_SAMPLE` per sample of the
+        longest flight).
     """
     if dt is None:
         dt = SIMULATION_DT
@@ -221,7 +301,27 @@ def estimate(p: Parameters, dt: float | None = None) -> Estimate:
 
 
 def check_simulation(p: Parameters, dt: float | None = None) -> Estimate:
-    """Refuse a strapdown verification beyond :data:`MAX_SECONDS` or :data:`MAX_BYTES`."""
+    """Refuse a strapdown verification beyond :data:`MAX_SECONDS` or :data:`MAX_BYTES`.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (as :func:`estimate` reads it).
+    dt : float, optional
+        Sampling step of the simulation [s]; None (default): :data:`SIMULATION_DT`.
+
+    Returns
+    -------
+    Estimate
+        The estimate of :func:`estimate` (within both limits).
+
+    Raises
+    ------
+    LimitError
+        The estimated time exceeds :data:`MAX_SECONDS` (300 s) or the memory
+        :data:`MAX_BYTES` (3 GiB); one line naming ``requirement.outage`` (a
+        :class:`~derivations.specification.params.ParameterError`: exit 2).
+    """
     e = estimate(p, dt)
     if e.seconds > MAX_SECONDS or e.bytes > MAX_BYTES:
         raise LimitError(

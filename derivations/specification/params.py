@@ -13,14 +13,22 @@ The reader is strict on purpose:
   only the unit text goes to pint, and nothing is evaluated — ``"10**400 m"``,
   ``"2,5 nmi"`` and ``"2 3 nmi"`` are errors, not numbers;
 * the YAML is read with a safe loader that refuses duplicate keys, repeated
-  sections, anchors/aliases and YAML 1.1 number surprises (``1:30`` is not 90,
+  sections, aliases (an anchor used again) and YAML 1.1 number surprises (``1:30`` is not 90,
   ``0x10`` is not 16);
 * every field has a physical range (:data:`SPEC`, one :class:`Field` line per
   quantity field with its reason; :data:`CHOICES`, one :class:`Choice` line per
   field of a few allowed values; :func:`range_rows` gives the table the book
   and ``--help`` print);
-* every field is required, ``requirement.horizon`` included: nothing is
-  filled in silently.
+* every field of ``requirement``, ``manoeuvres``, ``flight``, ``earth`` and
+  ``tests`` is required, ``requirement.horizon`` included, and every field of
+  ``aided`` when that section is given: nothing is filled in silently; only
+  the optional ``allocation`` and ``random`` sections have defaults (method
+  ``equal``; reading ``R95``, correlation times of 1 h).
+
+The main entry points: :func:`load` (the file to a frozen :class:`Parameters`),
+:func:`parse_quantity` and :func:`read_quantity` (one quantity), :func:`in_range`,
+:func:`input_range` and :func:`range_rows` (the ranges), :func:`aided_layout`
+(the aided pattern).
 """
 from __future__ import annotations
 
@@ -79,13 +87,39 @@ def read_quantity(text: str, where: str, hint: str, error=None):
     """Read ``"2 nmi"``-style text as a pint quantity that carries a unit.
 
     The grammar is one decimal number (optional sign, decimal point and
-    exponent; bounded digits) and one unit expression of pint unit names
-    joined by ``*``, ``/``, ``·`` or a space, with small integer or decimal
-    powers (``^2``, ``**2``). The number is parsed here; only the unit text is
-    handed to pint (as a unit, never as an expression), so nothing is
-    evaluated. ``where`` names the field in the one-line error (of class
-    ``error``, default :class:`ParameterError`), ``hint`` the unit to suggest.
-    Shared by the parameter file and the products file.
+    exponent; at most 30 digits before and after the point, an exponent of at
+    most 3 digits) and one unit expression of pint unit names joined by ``*``,
+    ``/``, ``·`` or a space, with small integer or decimal powers (``^2``,
+    ``**2``). The number is parsed here; only the unit text is handed to pint
+    (as a unit, never as an expression), so nothing is evaluated. Shared by the
+    parameter file and the products file. The quantity is neither converted nor
+    range-checked here (:func:`parse_quantity`, ``_to_unit``).
+
+    Parameters
+    ----------
+    text : str
+        The quantity as written, e.g. ``"2 nmi"``, ``"1.5e-3 deg/s"``; at most 80
+        characters (:data:`MAX_QUANTITY_CHARS`).
+    where : str
+        The field named at the head of the one-line error, e.g. ``"requirement.delta_r"``.
+    hint : str
+        The unit the error suggests (e.g. ``"m"``, ``"deg or rad"``); its first word makes
+        the example ``e.g. "1 m"``.
+    error : type or None
+        The exception class raised with the one-line message; None: :class:`ParameterError`
+        (the products file passes its ``ProductError``).
+
+    Returns
+    -------
+    pint.Quantity
+        The number (finite) in the unit as written: not converted to SI.
+
+    Raises
+    ------
+    ParameterError
+        (or ``error``) When ``text`` is not a string, is longer than 80 characters, is not one
+        number and one unit (a comma, two numbers, an expression), is not finite, has no unit,
+        or has a unit pint does not know.
     """
     error = error or ParameterError
     example = f'e.g. "1 {hint.split()[0]}"'
@@ -254,7 +288,28 @@ _BOUNDS_CACHE: dict = {}
 
 
 def bounds_si(name) -> tuple[float, float]:
-    """The field's range (lo, hi) in its SI unit, read from the SPEC strings."""
+    """The field's physical range (lo, hi) in its SI unit, read from the :data:`SPEC` strings.
+
+    The ends are read by the file's own reader (:func:`read_quantity`, ``_to_unit``)
+    and cached. Whether each end is allowed is the field's ``lo_incl``/``hi_incl``;
+    a signed field's range is of the magnitude (:func:`in_range`).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SPEC` (the field's name without its section, e.g. ``"delta_r"``).
+
+    Returns
+    -------
+    tuple of float
+        ``(lo, hi)`` in the field's SI unit (:attr:`Field.unit`: [m], [s], [rad], [m/s],
+        [rad/s], [m/s²], or [1] for a ratio).
+
+    Raises
+    ------
+    KeyError
+        When ``name`` is not a key of :data:`SPEC`.
+    """
     f = _field(name)
     if name not in _BOUNDS_CACHE:
         _BOUNDS_CACHE[name] = tuple(
@@ -264,7 +319,25 @@ def bounds_si(name) -> tuple[float, float]:
 
 
 def in_range(name, value: float) -> bool:
-    """Whether an SI ``value`` lies inside the field's physical range."""
+    """Whether an SI ``value`` lies inside the field's physical range.
+
+    A signed field (:attr:`Field.signed`) is judged by its magnitude and refuses
+    zero; an excluded end (``lo_incl``/``hi_incl`` False) is outside; a value that
+    is not finite is outside. A legacy 4-tuple entry of :data:`SPEC` uses its own check.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SPEC`.
+    value : float
+        The value in the field's SI unit ([m], [s], [rad], [m/s], [rad/s], [m/s²], or [1]
+        for a ratio); either sign for a signed field.
+
+    Returns
+    -------
+    bool
+        True when the value is inside the range.
+    """
     entry = SPEC[name]
     if not isinstance(entry, Field):        # legacy entry: its own check
         return bool(entry[2](value))
@@ -283,10 +356,24 @@ def in_range(name, value: float) -> bool:
 def input_range(field: str) -> dict:
     """The allowed range of a parameter, SI, from :data:`SPEC` (what the calculator checks).
 
-    ``{"lo", "hi", "lo_open", "hi_open", "magnitude", "nonzero", "text"}``:
-    the field's ends (converted by the parameter reader itself), whether each
-    end is excluded, whether the range is of the magnitude (a signed field,
-    zero excluded), and the range as the parameter file's error states it.
+    Parameters
+    ----------
+    field : str
+        A key of :data:`SPEC` (e.g. ``"outage"``).
+
+    Returns
+    -------
+    dict
+        ``lo``, ``hi`` (float): the range's ends in the field's SI unit, converted by the
+        parameter reader itself (:func:`bounds_si`); ``lo_open``, ``hi_open`` (bool): whether
+        each end is excluded; ``magnitude`` (bool): whether the range is of the magnitude (a
+        signed field, either sign); ``nonzero`` (bool): whether zero is excluded (a signed
+        field); ``text`` (str): the range as the parameter file's error states it.
+
+    Raises
+    ------
+    KeyError
+        When ``field`` is not a key of :data:`SPEC`.
     """
     f = SPEC[field]
     lo, hi = bounds_si(field)
@@ -295,7 +382,22 @@ def input_range(field: str) -> dict:
 
 
 def range_rows() -> list[dict]:
-    """One row per field: field, SI unit, allowed range, reason (for tables)."""
+    """One row per field of the parameter file: field, SI unit, allowed range, reason (for tables).
+
+    In this order: the quantity fields of :data:`SPEC`, the choices of
+    :data:`CHOICES`, the ``random`` correlation times (:data:`RANDOM_SPEC`),
+    ``requirement.statistic`` and ``requirement.reserve``, the ``tests`` fields
+    (:data:`TESTS_SPEC`) and the ``aided`` fields (:func:`aided_range_rows`). The
+    book's range table and ``--help`` (:func:`range_text`) print them.
+
+    Returns
+    -------
+    list of dict
+        Each ``{"field", "SI unit", "allowed", "why"}``, all str: ``section.name``; the SI unit
+        the code holds the field in (``"m"``, ``"rad/s"``, ``"1"`` for a ratio, ``"K"`` for a
+        temperature, ``"-"`` for a choice); the allowed range or values as the file writes
+        them; the one-line reason.
+    """
     rows = []
     for name in SPEC:
         f = _field(name)
@@ -318,7 +420,21 @@ def range_rows() -> list[dict]:
 
 
 def range_text(width: int = 100) -> str:
-    """The range table as plain text (``--help``)."""
+    """The range table of :func:`range_rows` as plain text (``--help``).
+
+    Two lines per field: the field and its allowed range in aligned columns, then
+    its reason, indented.
+
+    Parameters
+    ----------
+    width : int
+        The intended line width [characters]; not used (the lines are not wrapped).
+
+    Returns
+    -------
+    str
+        The table, lines joined by newlines (no final newline).
+    """
     rows = range_rows()
     w1 = max(len(r["field"]) for r in rows)
     w2 = max(len(r["allowed"]) for r in rows)
@@ -454,7 +570,35 @@ def _to_unit(q, unit, field, text) -> float:
 
 
 def parse_quantity(field: str, text) -> float:
-    """Parse ``"2 nmi"``-style text for ``field`` and return its SI magnitude."""
+    """Parse ``"2 nmi"``-style text for ``field`` and return its SI magnitude.
+
+    The text is read by :func:`read_quantity` and converted to the field's SI unit:
+    an angle field needs an angle unit, a ratio field a ratio (% or ppm), and no
+    other field may carry an angle. The range is not checked here (:func:`in_range`;
+    :func:`load` and :meth:`Parameters.with_overrides` check it).
+
+    Parameters
+    ----------
+    field : str
+        A key of :data:`SPEC` (e.g. ``"delta_r"``); the error names it with its section.
+    text : str
+        The quantity as written, e.g. ``"2 nmi"``; a YAML 1.1 number (``1:30``, ``0x10``, as
+        :func:`read_yaml` returns it) is refused.
+
+    Returns
+    -------
+    float
+        The value in the field's SI unit ([m], [s], [rad], [m/s], [rad/s], [m/s²], or [1] for
+        a ratio), finite.
+
+    Raises
+    ------
+    ParameterError
+        One line naming ``section.field``: a YAML 1.1 number, not one number and one unit, no
+        unit, or a unit not convertible to the field's.
+    KeyError
+        When ``field`` is not a key of :data:`SPEC`.
+    """
     f = _field(field)
     where = _where(field)
     if isinstance(text, _YamlNumber):
@@ -612,10 +756,35 @@ def _walk(node, path, seen, where):
 
 
 def read_yaml(text: str, where: str = "parameter file"):
-    """Parse YAML text strictly: duplicate keys, repeated sections, aliases,
-    non-name keys are :class:`ParameterError`; YAML 1.1 sexagesimal, hex,
-    octal, binary and underscored numbers come back as strings that
-    :func:`parse_quantity` refuses naming the field."""
+    """Parse YAML text strictly (PyYAML's safe loader, stricter).
+
+    Duplicate keys, repeated sections, aliases (a node reached twice) and keys that
+    are not plain names are :class:`ParameterError`; YAML 1.1 sexagesimal, hex,
+    octal, binary and underscored numbers and special floats come back as strings
+    that :func:`parse_quantity` refuses naming the field. Shared by the parameter
+    file and the products file.
+
+    Parameters
+    ----------
+    text : str
+        The YAML text (a single document).
+    where : str
+        The file named in the errors, e.g. ``"parameter file parameters.yml"``.
+
+    Returns
+    -------
+    object
+        The document as Python objects (a dict for a parameter file); None for an empty one.
+
+    Raises
+    ------
+    ParameterError
+        On a key given twice (naming both lines), an alias, or a key that is not a plain name
+        (naming its line).
+    yaml.YAMLError
+        When the text is not valid YAML or holds more than one document (:func:`load` turns it
+        into a ParameterError).
+    """
     loader = StrictLoader(text)
     try:
         node = loader.get_single_node()
@@ -676,12 +845,41 @@ def _random(body) -> dict:
 
 
 def parameter_file() -> Path:
-    """The file in force: $DERIVATIONS_PARAMETERS or ``parameters.yml``."""
+    """The parameter file in force: ``$DERIVATIONS_PARAMETERS`` or ``parameters.yml``.
+
+    Returns
+    -------
+    pathlib.Path
+        The environment variable's path when it is set and not empty, else
+        ``parameters.yml`` at the repository root; not checked to exist (:func:`load` does).
+    """
     return Path(os.environ.get(ENV_VAR) or DEFAULT_FILE)
 
 
 def read_text(path, what: str = "parameter file", error=None) -> str:
-    """The UTF-8 text of a small regular file; every failure is one line."""
+    """The UTF-8 text of a small regular file; every failure is one line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; an empty path is refused.
+    what : str
+        What the file is, at the head of the error (``"parameter file"``, ``"products file"``).
+    error : type or None
+        The exception class raised with the one-line message; None: :class:`ParameterError`.
+
+    Returns
+    -------
+    str
+        The file's text, decoded as UTF-8.
+
+    Raises
+    ------
+    ParameterError
+        (or ``error``) When the path is empty or not valid, is a directory, does not exist, is
+        not a regular file, is larger than 1 MiB (:data:`MAX_FILE_BYTES`), cannot be read,
+        holds a NUL byte (a binary file) or is not UTF-8.
+    """
     error = error or ParameterError
     if str(path) == "":
         raise error(f"{what}: the path is empty")
@@ -715,7 +913,38 @@ def read_text(path, what: str = "parameter file", error=None) -> str:
 
 
 def load(path=None) -> Parameters:
-    """Load and validate a parameter file (default: :func:`parameter_file`)."""
+    """Load and validate a parameter file.
+
+    Every field of the sections ``requirement``, ``manoeuvres``, ``flight``,
+    ``earth`` and ``tests`` is required and checked against its range or values
+    (:data:`SPEC`, :data:`CHOICES`, ``requirement.statistic`` and
+    ``requirement.reserve``, :data:`TESTS_SPEC`); the optional sections are parsed
+    when given (``aided``: every field required; ``allocation`` and ``random``:
+    what is left out takes its default, method ``equal``, reading ``R95``,
+    correlation times 1 h). Then the envelope's relations (:func:`check_envelope`)
+    and, with an ``aided`` section, the aided pattern (:func:`aided_layout`) are checked.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The file; None: :func:`parameter_file` (``$DERIVATIONS_PARAMETERS`` or
+        ``parameters.yml``); an empty string is refused.
+
+    Returns
+    -------
+    Parameters
+        The frozen parameter set in SI units ([m], [s], [rad], [m/s], [rad/s], [m/s²]; ratios
+        as fractions; the ``tests`` temperatures in [K]), ``source`` the path read.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the file or ``section.field``: the file cannot be read
+        (:func:`read_text`), is not valid YAML or is nested too deeply, is empty or not a
+        mapping; an unknown section or field, a missing field, a value without a unit, of the
+        wrong dimension or out of range; fields that contradict each other
+        (:func:`check_envelope`, :func:`aided_layout`).
+    """
     path = Path(path) if path not in (None, "") else (parameter_file() if path is None else "")
     text = read_text(path)
     try:
@@ -886,12 +1115,27 @@ def _tests(body) -> tuple:
 
 
 def check_envelope(p: Parameters) -> None:
-    """Relations between the envelope's fields (one line each).
+    """Check the relations between the envelope's fields (one line each).
 
-    The speed range must hold the speed change, and the largest turn must be
-    flyable at the largest bank from the smallest speed (its roll-in and
-    roll-out alone must not turn further), or the turn fields would be
-    silently ignored.
+    The largest turn must be flyable at the largest bank from the smallest speed
+    (its roll-in and roll-out alone must not turn further), the smallest speed must
+    not exceed the largest, and with speed changes the speed range must hold the
+    speed change; otherwise the turn and speed fields would be silently ignored.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): ``turn_angle`` [rad] (its magnitude), ``bank``
+        [rad], ``roll_rate`` [rad/s], ``speed_min`` and ``speed`` [m/s], ``delta_v`` [m/s] (its
+        magnitude), ``gravity`` [m/s²], ``turns`` and ``speed_changes``.
+
+    Raises
+    ------
+    ParameterError
+        ``manoeuvres.turn_angle`` when |turn_angle| is below the heading change of the roll-in
+        and roll-out at ``bank`` and ``roll_rate`` from ``speed_min``; ``flight.speed_min`` when
+        it is above ``flight.speed``; ``manoeuvres.delta_v`` when ``speed_changes`` is not 0 and
+        speed_min + |delta_v| exceeds speed (by more than 1e-9 m/s).
     """
     if p.turns:
         from ..simulation.trajectories import least_turn
@@ -1050,7 +1294,15 @@ def _aided(body) -> dict:
 
 
 def aided_range_rows() -> list[dict]:
-    """The ``aided`` fields as rows of :func:`range_rows` (field, SI unit, allowed, why)."""
+    """The ``aided`` fields as rows of :func:`range_rows`.
+
+    Returns
+    -------
+    list of dict
+        Each ``{"field", "SI unit", "allowed", "why"}`` (str): ``aided.name``; the SI unit of a
+        quantity field (:data:`AIDED_SPEC`: ``"s"``, ``"m"``, ``"m/s"``, ``"1/s"``, ``"rad"``)
+        or ``"-"`` for a choice (:data:`AIDED_CHOICES`); the allowed range or values; the reason.
+    """
     rows = [{"field": f"aided.{n}", "SI unit": f.unit, "allowed": f.range_text, "why": f.reason}
             for n, f in AIDED_SPEC.items()]
     rows += [{"field": f"aided.{n}", "SI unit": "-", "allowed": " or ".join(c.values),
@@ -1059,7 +1311,26 @@ def aided_range_rows() -> list[dict]:
 
 
 def require_aided(p: "Parameters") -> Aided:
-    """The aided phase of ``p``; a one-line error when the file has no ``aided`` section."""
+    """The aided phase of ``p``; a one-line error when the file has no ``aided`` section.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    Aided
+        ``p.aided``, SI: ``duration`` and ``turn_interval`` [s]; ``position_accuracy`` [m] and
+        ``velocity_accuracy`` [m/s], 1σ per horizontal axis; ``update_rate`` [1/s];
+        ``turn_angle`` and ``bank`` [rad]; ``initial_heading_accuracy`` and
+        ``initial_tilt_accuracy`` [rad], 1σ; ``flown`` and ``loss`` (str).
+
+    Raises
+    ------
+    ParameterError
+        When ``p`` has no ``aided`` section (naming ``p.source`` and the section's fields).
+    """
     if getattr(p, "aided", None) is None:
         raise ParameterError(f"aided: missing section in {p.source or 'the parameter file'} (the "
                              "aided-phase analysis needs it; fields: "
@@ -1068,14 +1339,33 @@ def require_aided(p: "Parameters") -> Aided:
 
 
 def aided_layout(p: "Parameters") -> tuple[float, int, float]:
-    """The aided pattern's layout: ``(first straight [s], number of turns, turn time [s])``.
+    """The aided pattern's layout: first straight leg, number of turns, turn duration.
 
     ``flown = straight``: one straight leg of ``duration`` (no turn). ``flown =
-    turns``: straight legs of ``turn_interval`` joined by turns, the first leg
-    taking what is left of ``duration``; the phase ends with a straight leg of
-    ``turn_interval`` after the last turn (``loss = straight``) or with the last
-    turn (``loss = turn``). Raises :class:`ParameterError` (one line) when the
-    turn cannot be flown or the duration holds no turn.
+    turns``: straight legs of ``turn_interval`` joined by turns of ``turn_angle`` at
+    ``bank`` (flown at ``manoeuvres.roll_rate`` and ``flight.speed``), the first leg
+    taking what is left of ``duration`` (at least ``turn_interval``); the phase ends
+    with a straight leg of ``turn_interval`` after the last turn (``loss = straight``)
+    or with the last turn (``loss = turn``).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units), with an ``aided`` section.
+
+    Returns
+    -------
+    tuple of (float, int, float)
+        ``(first, k, t_turn)``: the first straight leg [s]; the number of turns (0 for
+        ``flown = straight``, else at least 1); the duration of one turn [s] (roll-in, held
+        bank and roll-out; 0.0 without turns).
+
+    Raises
+    ------
+    ParameterError
+        One line: no ``aided`` section (:func:`require_aided`); ``aided.loss: turn`` with
+        ``aided.flown: straight``; an ``aided.turn_angle`` below the heading change of the
+        roll-in and roll-out; an ``aided.duration`` that holds no turn of the pattern.
     """
     a = require_aided(p)
     if a.flown == "straight":

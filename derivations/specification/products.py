@@ -109,6 +109,32 @@ def convert(key: str, text: str, where: str) -> float:
     The parameter file's grammar and dimension rules (:func:`params.read_quantity`,
     ``params._to_unit``): an angle row needs an angle unit (``"0.1 Hz"`` is not a
     drift), a ratio row a ratio (``"30 deg"`` is not a scale factor).
+
+    Parameters
+    ----------
+    key : str
+        A table row, a key of :data:`SI_UNIT` (e.g. ``"gyro.drift"``, ``"accel.vrw"``).
+    text : str
+        The figure as the file writes it, in pint's spelling (e.g. ``"0.5 deg/hour"``,
+        ``"60 ug0/Hz**0.5"``).
+    where : str
+        The place the error names, e.g. ``"<product>.figures.gyro.drift"``.
+
+    Returns
+    -------
+    float
+        The figure in the row's SI unit (:data:`SI_UNIT`: [rad/s] drift and gyro bias
+        instability, [1] scale factors, [rad] misalignments, [m/s²] accel bias and bias
+        instability, [rad/√s] angle random walk, [m/s/√s] velocity random walk), finite and
+        non-negative.
+
+    Raises
+    ------
+    ProductError
+        One line naming ``where``: not a string, not one number and one unit, a unit of the
+        wrong dimension, not finite, or negative.
+    KeyError
+        When ``key`` is not a key of :data:`SI_UNIT`.
     """
     unit = SI_UNIT[key]
     if not isinstance(text, str):
@@ -157,7 +183,40 @@ def _figure(name, key, f, src):
 
 
 def load(path=None, bib=BIB_FILE) -> list[Product]:
-    """Read and validate the products file (default ``products.yml``)."""
+    """Read and validate the products file.
+
+    Every product needs ``name``, ``manufacturer``, ``grade`` (:data:`GRADES`),
+    ``grade_basis``, ``source`` (a key of the bibliography), ``document``
+    (:data:`DOCUMENT_FIELDS`), ``found_at`` (an http(s) address), ``primary`` and
+    ``figures``; every figure needs ``value``, ``kind`` (one the row limits,
+    :data:`KINDS`), ``statistic`` (:data:`STATISTICS`), ``page``, ``quote`` and
+    ``checked: true``. The file is read by the parameter file's strict reader.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The products file; None: ``products.yml`` at the repository root.
+    bib : str or os.PathLike
+        The BibTeX file whose keys a product's ``source`` must be (default
+        ``book/references.bib``).
+
+    Returns
+    -------
+    list of Product
+        The products in file order; each ``figures`` maps a table row (in :data:`ROW_KEYS`
+        order, published rows only) to its :class:`Figure`, ``value`` in the row's SI unit
+        (:func:`convert`).
+
+    Raises
+    ------
+    ProductError
+        One line naming the product and field (or the file): unreadable, not valid YAML, a key
+        given twice, no list ``products``, a product listed twice, a missing or unknown field, a
+        grade not allowed, a source not in ``bib``, an unknown row, a figure of the wrong kind
+        or statistic, not checked, or whose value cannot be read (:func:`convert`).
+    OSError
+        When ``bib`` cannot be read (not turned into a ProductError).
+    """
     path = Path(path) if path is not None else DEFAULT_FILE
     # the parameter file's reader: a directory, a binary or unreadable file, duplicate
     # keys, aliases are one line each (a second ``value:`` must not win silently)
@@ -215,10 +274,35 @@ def load(path=None, bib=BIB_FILE) -> list[Product]:
 
 
 def bounds(p, method: str | None = None) -> tuple[dict, dict]:
-    """(separate, allocated) bounds, SI, for every row (deterministic and random).
+    """The separate and the allocated bounds, SI, for every row a product is judged on.
 
     The one place the budget chapter's allocation is called: the lead may change
     its internals, its per-row ``bounds`` stay the allocated deterministic bounds.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        The allocation, "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    tuple of (dict, dict)
+        ``(separate, allocated)``, each ``{row: bound}``. ``separate``: the single-error
+        bounds (each error alone spending δr) of the six deterministic rows
+        (:data:`DETERMINISTIC_KEYS`, :func:`spec.bound` at ``p.horizon``: ``gyro.drift``
+        [rad/s], scale factors [1], misalignments [rad], ``accel.bias`` [m/s²]; maxima, each
+        axis, inf where the envelope does not excite the row) and of the four random rows
+        (:data:`RANDOM_KEYS`, :func:`random_rows.bound` over the outage: ``gyro.arw`` [rad/√s],
+        ``gyro.bias_instability`` [rad/s], ``accel.vrw`` [m/s/√s], ``accel.bias_instability``
+        [m/s²]; 1σ of the process). ``allocated``: :func:`budget.bounds` (jointly sufficient),
+        the same rows plus ``initial.heading`` [rad] and ``initial.velocity`` [m/s].
+
+    Raises
+    ------
+    ParameterError
+        As :func:`budget.bounds` (a bad method, or "weighted" without weights).
     """
     from . import budget
     separate = {k: spec.bound(k, p) for k in DETERMINISTIC_KEYS}
@@ -228,14 +312,50 @@ def bounds(p, method: str | None = None) -> tuple[dict, dict]:
 
 
 def in_unit(key: str, value: float) -> tuple[float, str]:
-    """An SI value of any row in its display (datasheet) unit."""
+    """An SI value of any row in its display (datasheet) unit.
+
+    Parameters
+    ----------
+    key : str
+        A row: deterministic (the keys of :data:`spec.SI_UNIT`, ``initial.*`` included) or
+        random (:data:`RANDOM_KEYS`).
+    value : float
+        The value in the row's SI unit (:data:`SI_UNIT`).
+
+    Returns
+    -------
+    tuple of (float, str)
+        The number in the display unit and the unit's label: ``°/h`` (gyro drift, gyro bias
+        instability), ``ppm`` (scale factors), ``″`` (misalignments), ``µg`` (accel bias,
+        accel bias instability), ``°/√h`` (angle random walk), ``m/s/√h`` (velocity random
+        walk), ``°`` (initial heading), ``m/s`` (initial velocity).
+
+    Raises
+    ------
+    KeyError
+        When ``key`` is not a row.
+    """
     if key in RANDOM_KEYS:
         return RR.to_datasheet(key, value), RE.UNIT_LABEL[RE.ROWS[key][3]]
     return spec.in_unit(key, value)
 
 
 def show(key: str, value: float | None) -> str:
-    """A value in the row's display unit, three significant figures, no e-notation."""
+    """A value in the row's display unit, three significant figures, no e-notation.
+
+    Parameters
+    ----------
+    key : str
+        A row (as :func:`in_unit`).
+    value : float or None
+        The value in the row's SI unit; None or NaN: not published. Must not be infinite.
+
+    Returns
+    -------
+    str
+        The number and the unit's label (e.g. ``"0.5 °/h"``; whole numbers from 1000 on), or
+        :data:`NOT_PUBLISHED` for None or NaN.
+    """
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return NOT_PUBLISHED
     v, u = in_unit(key, value)
@@ -243,7 +363,23 @@ def show(key: str, value: float | None) -> str:
 
 
 def label(key: str) -> str:
-    """'gyro drift Δω', 'accel velocity random walk N_a', ..."""
+    """The row's printed name: sensor, error and symbol.
+
+    Parameters
+    ----------
+    key : str
+        A row: deterministic (the keys of :data:`spec.LABEL`) or random (:data:`RANDOM_KEYS`).
+
+    Returns
+    -------
+    str
+        E.g. ``"gyro drift Δω"``, ``"accel velocity random walk N_a"``.
+
+    Raises
+    ------
+    KeyError
+        When ``key`` is not a row.
+    """
     if key in RANDOM_KEYS:
         return f"{RE.ROWS[key][0]} {RE.ROWS[key][4]}"
     sensor, error = spec.LABEL[key]
@@ -251,14 +387,50 @@ def label(key: str) -> str:
 
 
 def verdict(value: float | None, bound: float) -> str:
-    """'meets' (value ≤ bound), 'fails', or 'not published' (value None)."""
+    """'meets' (value ≤ bound), 'fails', or 'not published' (value None).
+
+    The figure is compared as published, whatever its statistic.
+
+    Parameters
+    ----------
+    value : float or None
+        The product's figure in the row's SI unit; None or NaN: not published.
+    bound : float
+        The row's bound in the same SI unit (inf: every figure meets it).
+
+    Returns
+    -------
+    str
+        :data:`MEETS`, :data:`FAILS` or :data:`NOT_PUBLISHED`.
+    """
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return NOT_PUBLISHED
     return MEETS if value <= bound else FAILS
 
 
 def assess(products, separate: dict, allocated: dict) -> pd.DataFrame:
-    """One row per (product, table row): figure, bounds, verdicts (SI inside)."""
+    """One row per (product, table row): figure, bounds, verdicts (SI inside).
+
+    Parameters
+    ----------
+    products : list of Product
+        As :func:`load` returns them.
+    separate : dict
+        The single-error bounds by row, SI (the first dict of :func:`bounds`); every key of
+        :data:`ROW_KEYS`.
+    allocated : dict
+        The allocated bounds by row, SI (the second dict of :func:`bounds`); every key of
+        :data:`ROW_KEYS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per product and table row (:data:`ROW_KEYS` order), columns ``product``
+        ("manufacturer name"), ``grade``, ``row`` (the row key), ``value_si`` (the figure in the
+        row's SI unit; None if not published), ``kind`` (:data:`NOT_PUBLISHED` if none),
+        ``statistic``, ``note``, ``source`` (bibliography key), and ``separate`` and
+        ``allocated``, the verdicts of :func:`verdict` against each bound.
+    """
     import pandas as pd  # (imported here: a command that reads products needs none of it)
     rows = []
     for p in products:
@@ -275,7 +447,23 @@ def assess(products, separate: dict, allocated: dict) -> pd.DataFrame:
 
 
 def summary(df: pd.DataFrame, which: str, keys=ROW_KEYS) -> pd.DataFrame:
-    """Product × row table of verdicts ('separate' or 'allocated'), with display values."""
+    """Product × row table of verdicts ('separate' or 'allocated'), with display values.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table of :func:`assess`.
+    which : str
+        The verdict column: ``"separate"`` or ``"allocated"``.
+    keys : sequence of str
+        The rows shown, as columns in this order; default every row, :data:`ROW_KEYS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by product (in ``df`` order), columns ``keys``; each cell the figure in the
+        row's display unit and its verdict (``"0.5 °/h: meets"``), or :data:`NOT_PUBLISHED`.
+    """
     def cell(r):
         if r[which] == NOT_PUBLISHED:
             return NOT_PUBLISHED
@@ -287,7 +475,22 @@ def summary(df: pd.DataFrame, which: str, keys=ROW_KEYS) -> pd.DataFrame:
 
 
 def overall(df: pd.DataFrame, which: str) -> pd.Series:
-    """Per product: 'meets all published', 'fails N', with the count not published."""
+    """Per product: 'meets all published', 'fails N', with the count not published.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table of :func:`assess`.
+    which : str
+        The verdict column: ``"separate"`` or ``"allocated"``.
+
+    Returns
+    -------
+    pandas.Series
+        Named ``which``, indexed by product (in ``df`` order): ``"meets all published"`` or
+        ``"fails N"`` (N rows fail), followed by ``" (M not published)"`` when M rows are not
+        published.
+    """
     import pandas as pd  # (imported here: a command that reads products needs none of it)
     out = {}
     for name, g in df.groupby("product", sort=False):
@@ -305,6 +508,19 @@ _PRINTED = ((r"\*\*0\.5", "^0.5"), (r"\bug0\b", "µg"), (r"\bmg0\b", "mg"))
 def printed(text: str) -> str:
     """A figure as the datasheet prints it, from the file's pint spelling.
 
+    Parameters
+    ----------
+    text : str
+        The figure as the products file writes it (e.g. ``"60 ug0/Hz**0.5"``).
+
+    Returns
+    -------
+    str
+        The same figure with ``X**0.5`` as ``√X`` (``^0.5`` after anything but a name),
+        ``ug0`` as ``µg`` and ``mg0`` as ``mg``.
+
+    Examples
+    --------
     >>> printed("60 ug0/Hz**0.5"), printed("0.002 deg/hour**0.5")
     ('60 µg/√Hz', '0.002 deg/√hour')
     """
@@ -323,8 +539,21 @@ def _document(p) -> str:
 
 
 def products_table(products) -> pd.DataFrame:
-    """Per product: grade and who assigns it, the document, and whether the
-    found text is the document itself or a page quoting it."""
+    """Per product: grade and who assigns it, the document, and what the found text is.
+
+    Parameters
+    ----------
+    products : list of Product
+        As :func:`load` returns them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by product ("manufacturer name"), columns ``grade``, ``grade from`` (the
+        file's ``grade_basis``), ``document`` (the title, then the number, revision and date
+        the source states, naming those it does not) and ``found text`` (``"the document"``
+        itself, or ``"a page quoting it"``).
+    """
     import pandas as pd  # (imported here: a command that reads products needs none of it)
     return pd.DataFrame([{
         "product": f"{p.manufacturer} {p.name}", "grade": p.grade, "grade from": p.grade_basis,
@@ -334,8 +563,21 @@ def products_table(products) -> pd.DataFrame:
 
 
 def figures_table(products) -> pd.DataFrame:
-    """Every figure: its row, value in the row's display unit, as printed, its
-    kind and statistic, the page or table, and the file's note."""
+    """Every figure of every product, with its source details.
+
+    Parameters
+    ----------
+    products : list of Product
+        As :func:`load` returns them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by product ("manufacturer name"), one row per figure, columns ``row``
+        (:func:`label`), ``value`` (in the row's display unit, :func:`show`), ``as printed``
+        (:func:`printed`), ``kind (statistic)`` (the kind, with its statistic unless the kind
+        names it), ``page`` and ``note`` (the file's note, ``"–"`` when none).
+    """
     import pandas as pd  # (imported here: a command that reads products needs none of it)
     rows = []
     for p in products:
@@ -350,8 +592,26 @@ def figures_table(products) -> pd.DataFrame:
 
 
 def find(name: str, path=None) -> Product:
-    """The product ``name`` (its name, or "manufacturer name") of the products file;
-    a :class:`ProductError` naming the allowed products otherwise."""
+    """The product ``name`` of the products file.
+
+    Parameters
+    ----------
+    name : str
+        The product's name, or "manufacturer name".
+    path : str or os.PathLike or None
+        The products file; None: ``products.yml``.
+
+    Returns
+    -------
+    Product
+        The first product of that name (figures in SI units).
+
+    Raises
+    ------
+    ProductError
+        ``--product: ...`` naming the allowed products when none has that name; or as
+        :func:`load`.
+    """
     items = load(path)
     for prod in items:
         if name in (prod.name, f"{prod.manufacturer} {prod.name}"):

@@ -26,7 +26,28 @@ from .params import Q_, Parameters
 # --------------------------------------------------------------------------
 
 def correlation_time(key: str, p: Parameters) -> float | None:
-    """τ_c of a Gauss–Markov row from the parameter file, None for white rows."""
+    """τ_c of a Gauss–Markov row from the parameter file, None for white rows.
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`
+        (``"gyro.arw"``, ``"gyro.bias_instability"``, ``"accel.vrw"``,
+        ``"accel.bias_instability"``).
+    p : Parameters
+        The parameter set; its ``random_tau_gyro`` and ``random_tau_accel`` (the file's
+        ``random.*_correlation_time``, 10 s to 100 h) are read.
+
+    Returns
+    -------
+    float or None
+        The correlation time τ_c [s] of the row's sensor, None for a white-noise row.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a random row.
+    """
     sensor, process = ROWS[key][:2]
     if process == "white":
         return None
@@ -62,9 +83,30 @@ def _gauss_markov(sensor: str, times: tuple, R: float, g: float, tc: float) -> l
 
 
 def k_factor(reading: str) -> float:
-    """k of the reading (R95 → k(0.95), CEP → k(0.5), 1sigma-per-axis → 1), from the
-    generated radius factor (:func:`derivations.theory.random_errors.rayleigh`, printed
-    by derivations.codegen), evaluated in 50 digits."""
+    """k of the reading (R95 → k(0.95), CEP → k(0.5), 1sigma-per-axis → 1).
+
+    From the generated radius factor (:func:`derivations.theory.random_errors.rayleigh`,
+    printed by derivations.codegen), evaluated in 50 digits: k(P) = √(−2 ln(1 − P)),
+    the radius of the circular 2-D Gaussian that holds the probability P, per
+    per-axis σ_r.
+
+    Parameters
+    ----------
+    reading : str
+        The probability reading (``random.probability_reading``): ``"R95"``, ``"CEP"``
+        or ``"1sigma-per-axis"``.
+
+    Returns
+    -------
+    float
+        k [1]: the ratio of the radius read to the per-axis 1σ of δr (≈ 2.448 for R95,
+        ≈ 1.177 for CEP, 1 for 1sigma-per-axis).
+
+    Raises
+    ------
+    ValueError
+        ``reading`` is not one of the three.
+    """
     if reading not in READINGS:
         raise ValueError(f"probability reading {reading!r}: use one of {', '.join(READINGS)}")
     pr = READINGS[reading]
@@ -81,7 +123,34 @@ def _lambdified(key):
 
 
 def unit_sigma(key: str, p: Parameters, times) -> np.ndarray:
-    """σ_r(t) per axis [m] at unit parameter, at ``times`` [s] (numpy)."""
+    """σ_r(t) per axis at unit parameter, at ``times`` (numpy).
+
+    The 1σ of δr in one horizontal channel (north or east) t seconds after the
+    loss of GNSS, for the row's parameter at 1 in SI (N = 1 rad/√s or 1 m/s/√s for a
+    white row, σ = 1 rad/s or 1 m/s² for a Gauss–Markov row, whose τ_c is the
+    parameter file's). It scales linearly with the parameter.
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    p : Parameters
+        The parameter set: Earth radius ``radius`` [m], gravity ``gravity`` [m/s²] and,
+        for a Gauss–Markov row, its correlation time (:func:`correlation_time`).
+    times : array_like
+        Times since the loss of GNSS [s], ≥ 0. A Gauss–Markov row needs a 1-D array
+        (a scalar fails in the broadcast); a white row takes a scalar too.
+
+    Returns
+    -------
+    numpy.ndarray
+        σ_r(t) per axis, 1σ [m per SI unit of the row's parameter], shaped as ``times``.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a random row.
+    """
     times = np.asarray(times, dtype=float)
     tc = correlation_time(key, p) or 1.0
     var = np.asarray(_lambdified(key)(times, p.radius, p.gravity, tc), dtype=float)
@@ -98,7 +167,25 @@ def _grid(horizon: float, n: int = GRID_POINTS) -> np.ndarray:
 
 @lru_cache(maxsize=256)
 def peak_unit_sigma(key: str, p: Parameters, horizon: float | None = None) -> float:
-    """max over [0, horizon] (default the outage) of σ_r(t) at unit parameter [m]."""
+    """max over [0, horizon] (default the outage) of σ_r(t) at unit parameter.
+
+    Read on a grid of :data:`GRID_POINTS` points (:func:`unit_sigma`); cached per
+    arguments.
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    p : Parameters
+        The parameter set (the outage ``outage`` [s], the Earth, the correlation times).
+    horizon : float, optional
+        End of the time window [s] after the loss of GNSS; None (or 0): ``p.outage``.
+
+    Returns
+    -------
+    float
+        The peak per-axis 1σ of δr [m per SI unit of the row's parameter].
+    """
     return float(unit_sigma(key, p, _grid(horizon or p.outage)).max())
 
 
@@ -107,23 +194,112 @@ def bound(key: str, p: Parameters, horizon: float | None = None) -> float:
 
     ``horizon`` defaults to the outage (the book's reading); pass the end of
     the budget's window to bound the random part up to the Schuler peak after
-    the manoeuvres.
+    the manoeuvres. The whole of δr is given to the row (no model margin, no
+    reserve).
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    p : Parameters
+        The parameter set: the allowed error ``delta_r`` [m], the probability reading
+        ``random_reading`` (k of :func:`k_factor`), the outage, the Earth and the
+        correlation times.
+    horizon : float, optional
+        End of the time window [s] after the loss of GNSS; None (or 0): ``p.outage``.
+
+    Returns
+    -------
+    float
+        δr / (k·max σ_r per unit), in the row's SI unit: angle random walk [rad/√s],
+        gyro bias instability σ [rad/s], velocity random walk [m/s/√s] (``m/s**1.5``),
+        accelerometer bias instability σ [m/s²]; the Gauss–Markov σ is the process's
+        stationary 1σ.
+
+    Raises
+    ------
+    ValueError
+        ``p.random_reading`` is not a reading of :func:`k_factor`.
+    KeyError
+        ``key`` is not a random row.
     """
     return p.delta_r / (k_factor(p.random_reading) * peak_unit_sigma(key, p, horizon))
 
 
 def to_datasheet(key: str, value: float) -> float:
-    """An SI value of row ``key`` in its datasheet unit."""
+    """An SI value of row ``key`` in its datasheet unit.
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    value : float
+        The value in the row's SI unit ([rad/√s], [rad/s], [m/s/√s] or [m/s²]).
+
+    Returns
+    -------
+    float
+        The value in the row's datasheet unit: [°/√h] (angle random walk), [°/h] (gyro
+        bias instability), [m/s/√h] (velocity random walk) or [µg] (accelerometer bias
+        instability, g0 = 9.80665 m/s²).
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a random row.
+    """
     return float(Q_(value, ROWS[key][2]).to(ROWS[key][3]).magnitude)
 
 
 def from_datasheet(key: str, value: float) -> float:
-    """A datasheet value of row ``key`` (in its datasheet unit) in SI."""
+    """A datasheet value of row ``key`` (in its datasheet unit) in SI.
+
+    The inverse of :func:`to_datasheet`.
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    value : float
+        The value in the row's datasheet unit ([°/√h], [°/h], [m/s/√h] or [µg]).
+
+    Returns
+    -------
+    float
+        The value in the row's SI unit ([rad/√s], [rad/s], [m/s/√s] or [m/s²]).
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a random row.
+    """
     return float(Q_(value, ROWS[key][3]).to(ROWS[key][2]).magnitude)
 
 
 def display(key: str, value: float) -> str:
-    """A value in the datasheet unit, three significant figures, no e-notation."""
+    """A value in the datasheet unit, three significant figures, no e-notation.
+
+    Values of 1000 and more are rounded to a whole number (all their integer
+    digits shown).
+
+    Parameters
+    ----------
+    key : str
+        A random row, a key of :data:`derivations.theory.random_errors.ROWS`.
+    value : float
+        The value in the row's SI unit (as :func:`bound` returns it).
+
+    Returns
+    -------
+    str
+        The number and the datasheet unit's label, e.g. ``"0.0123 °/√h"`` (labels
+        ``°/√h``, ``°/h``, ``m/s/√h``, ``µg``).
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a random row.
+    """
     v = to_datasheet(key, value)
     return f"{_fmt(v)} {UNIT_LABEL[ROWS[key][3]]}"
 
@@ -139,8 +315,20 @@ def _fmt(v: float) -> str:
 def rows(p: Parameters) -> list[dict]:
     """The specification's random rows at parameters ``p``.
 
-    Each: key, sensor, error, process, correlation time [s] (None for white),
-    si_unit, spec (SI), datasheet (number in the datasheet unit), unit, display.
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (as :func:`bound` reads it; the window is the outage).
+
+    Returns
+    -------
+    list of dict
+        One dict per random row, in :data:`derivations.theory.random_errors.ROWS`
+        order: ``key``; ``sensor`` (``"gyro"``, ``"accel"``); ``error`` (the label);
+        ``process`` (``"white"``, ``"gauss_markov"``); ``correlation_time_s`` (τ_c [s],
+        None for white); ``si_unit`` (text, e.g. ``"rad/s^0.5"``); ``spec`` (the bound
+        of :func:`bound`, SI); ``datasheet`` (the bound in the datasheet unit);
+        ``unit`` (the datasheet unit's label); ``display`` (:func:`display`).
     """
     out = []
     for key, (sensor, process, si, ds, label) in ROWS.items():
@@ -153,7 +341,27 @@ def rows(p: Parameters) -> list[dict]:
 
 
 def json_section(p: Parameters) -> dict:
-    """The CLI JSON's top-level ``random`` key."""
+    """The CLI JSON's top-level ``random`` key.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (as :func:`rows` reads it).
+
+    Returns
+    -------
+    dict
+        ``probability_reading`` (``p.random_reading``); ``probability`` (its probability,
+        0.95 or 0.5; None for 1sigma-per-axis); ``k`` (:func:`k_factor`, [1]);
+        ``time_s`` (the outage [s], the window of the bound); ``rule`` (the rule in
+        words); ``rows``: ``{key: {si_unit, spec (SI), datasheet, unit, display, process,
+        correlation_time_s ([s] or None)}}`` (the fields of :func:`rows`).
+
+    Raises
+    ------
+    ValueError
+        ``p.random_reading`` is not a reading of :func:`k_factor`.
+    """
     return {"probability_reading": p.random_reading, "probability": probability(p.random_reading),
             "k": k_factor(p.random_reading), "time_s": p.outage,
             "rule": "k * max over the outage of the per-axis sigma of delta_r <= delta_r",
@@ -167,7 +375,32 @@ def json_section(p: Parameters) -> dict:
 # --------------------------------------------------------------------------
 
 def sigma_total(p: Parameters, values: dict, horizon: float | None = None) -> float:
-    """max over [0, horizon] of √(Σ σ_r,i(t)²) for random parameters ``values`` (SI) [m]."""
+    """max over [0, horizon] of √(Σ σ_r,i(t)²) for random parameters ``values`` (SI) [m].
+
+    The per-axis σ of δr of several random rows together: the rows are
+    independent, so their variances add at each time; the peak is read on a grid
+    of :data:`GRID_POINTS` points.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (the outage, the Earth, the correlation times).
+    values : dict
+        ``{random row key: parameter value}`` in the row's SI unit ([rad/√s], [rad/s],
+        [m/s/√s], [m/s²]; Gauss–Markov rows: the stationary 1σ).
+    horizon : float, optional
+        End of the time window [s] after the loss of GNSS; None (or 0): ``p.outage``.
+
+    Returns
+    -------
+    float
+        The peak over the window of the combined per-axis 1σ of δr [m].
+
+    Raises
+    ------
+    KeyError
+        A key of ``values`` is not a random row.
+    """
     times = _grid(horizon or p.outage)
     var = sum((values[k] * unit_sigma(k, p, times)) ** 2 for k in values)
     return float(np.sqrt(np.max(var)))

@@ -69,7 +69,38 @@ def _args(p: Parameters):
 
 
 def bound(key: str, p: Parameters, horizon: str | None = None) -> float:
-    """The single-error bound of a row over the envelope, SI (inf: not excited)."""
+    """The single-error bound of a row over the envelope, SI (inf: not excited).
+
+    The largest error that keeps |δr| ≤ (1 − margin)·δr on every flight of the
+    declared envelope with that error alone: :func:`derivations.specification.envelope.bound`
+    for the six sensor rows, :func:`derivations.specification.initial_errors.bound`
+    for the two initial-error rows (cached; a cold call runs the envelope search).
+
+    Parameters
+    ----------
+    key : str
+        A row of :data:`BUDGET_KEYS`: one of :data:`ROW_KEYS` or :data:`INITIAL_KEYS`.
+    p : Parameters
+        The parameter set: the envelope, the Earth, ``delta_r`` [m], ``margin`` (a
+        fraction).
+    horizon : str, optional
+        ``"worst"`` (the Schuler peak after the manoeuvres) or ``"outage"`` (within the
+        outage); None (default): ``p.horizon``.
+
+    Returns
+    -------
+    float
+        The bound in the row's SI unit (:data:`SI_UNIT`): gyro drift [rad/s], scale
+        factors [1], misalignments [rad], accelerometer bias [m/s²], initial heading
+        error [rad], initial horizontal velocity error [m/s]; inf when no flight of the
+        envelope excites the row.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a row of :data:`BUDGET_KEYS`, or ``horizon`` not one of
+        :data:`HORIZONS`.
+    """
     if key in INITIAL_KEYS:
         from . import initial_errors
         return initial_errors.bound(key, p, horizon or p.horizon)
@@ -82,14 +113,55 @@ def single_bound(key: str, p: Parameters, horizon: str | None = None) -> float:
 
     Tables 1-2 as derived (a 180° turn at the bank γ, the speed change dV or
     the turn at the speed V, whichever changes the velocity more), from the
-    generated module.
+    generated module (:mod:`derivations.generated.table_bounds`): the whole δr,
+    no model margin.
+
+    Parameters
+    ----------
+    key : str
+        A sensor row, one of :data:`ROW_KEYS`.
+    p : Parameters
+        The parameter set: ``delta_r`` [m], ``outage`` [s], ``bank`` γ [rad], ``delta_v``
+        (its magnitude dV) [m/s], ``speed`` V [m/s], ``radius`` R [m], ``gravity`` g [m/s²].
+    horizon : str, optional
+        ``"worst"`` or ``"outage"``; None (default): ``p.horizon``.
+
+    Returns
+    -------
+    float
+        The bound in the row's SI unit: gyro drift [rad/s], scale factors [1],
+        misalignments [rad], accelerometer bias [m/s²].
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not one of :data:`ROW_KEYS`, or ``horizon`` not one of :data:`HORIZONS`.
     """
     h = horizon or p.horizon
     return float(G.FUNCTIONS[f"{key.replace('.', '_')}_{h}"](**_args(p)))
 
 
 def paper_bound(key: str, p: Parameters) -> float:
-    """The paper's printed formula for a row at these parameters, SI."""
+    """The paper's printed formula for a row at these parameters, SI.
+
+    Parameters
+    ----------
+    key : str
+        A sensor row, one of :data:`ROW_KEYS`.
+    p : Parameters
+        The parameter set (as :func:`single_bound` reads it).
+
+    Returns
+    -------
+    float
+        The paper's bound in the row's SI unit: gyro drift [rad/s], scale factors [1],
+        misalignments [rad], accelerometer bias [m/s²].
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not one of :data:`ROW_KEYS`.
+    """
     return float(G.FUNCTIONS[f"{key.replace('.', '_')}_paper"](**_args(p)))
 
 
@@ -97,7 +169,19 @@ NOT_LIMITED = "not limited by the envelope"
 
 
 def sig3(x: float) -> str:
-    """Three significant figures, never in e-notation (1580, 0.000978)."""
+    """Three significant figures, never in e-notation (1580, 0.000978).
+
+    Parameters
+    ----------
+    x : float
+        The number, in any unit.
+
+    Returns
+    -------
+    str
+        ``x`` rounded to three significant figures in positional notation (trailing
+        zeros and a trailing point trimmed); ``"0"`` for zero.
+    """
     import numpy as np
     if x == 0:
         return "0"
@@ -106,7 +190,29 @@ def sig3(x: float) -> str:
 
 
 def display(key: str, value: float) -> str:
-    """Format an SI bound in the units engineers use."""
+    """Format an SI bound in the units engineers use.
+
+    Parameters
+    ----------
+    key : str
+        A row of :data:`BUDGET_KEYS`.
+    value : float
+        The bound in the row's SI unit (:data:`SI_UNIT`); inf: not limited.
+
+    Returns
+    -------
+    str
+        Three significant figures (:func:`sig3`) with the unit: gyro drift [°/h];
+        scale factors [ppm] with [%] in brackets; misalignments [″] (arcsec);
+        accelerometer bias [m/s²] with [µg] in brackets (g0 = 9.80665 m/s²);
+        initial heading [°]; initial velocity [m/s]. :data:`NOT_LIMITED` for an
+        infinite value.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a row of :data:`BUDGET_KEYS` (and ``value`` is finite).
+    """
     import math
     if not math.isfinite(value):
         return NOT_LIMITED
@@ -128,7 +234,28 @@ def display(key: str, value: float) -> str:
 
 
 def in_unit(key: str, value: float) -> tuple[float, str]:
-    """An SI bound converted to the row's display unit: (number, unit label)."""
+    """An SI bound converted to the row's display unit: (number, unit label).
+
+    Parameters
+    ----------
+    key : str
+        A row of :data:`BUDGET_KEYS`.
+    value : float
+        The bound in the row's SI unit (:data:`SI_UNIT`).
+
+    Returns
+    -------
+    tuple of (float, str)
+        The number in the display unit and the unit's label: gyro drift ``"°/h"``,
+        both scale factors ``"ppm"``, misalignments ``"″"`` (arcsec), accelerometer
+        bias ``"µg"`` (g0 = 9.80665 m/s²), initial heading ``"°"``, initial velocity
+        ``"m/s"``.
+
+    Raises
+    ------
+    KeyError
+        ``key`` is not a row of :data:`BUDGET_KEYS`.
+    """
     if key == "gyro.drift":
         return Q_(value, "rad/s").to("deg/hour").magnitude, "°/h"
     if key == "gyro.scale_factor":
@@ -169,7 +296,30 @@ class Entry:
 
 
 def table(p: Parameters) -> list[Entry]:
-    """All six rows at parameters ``p`` (``spec`` at ``p.horizon``)."""
+    """All six rows at parameters ``p`` (``spec`` at ``p.horizon``).
+
+    Runs the envelope search (:func:`derivations.specification.envelope.envelope_bounds`,
+    cached in the process and on disk).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set: the envelope, the Earth, ``delta_r`` [m], ``margin``,
+        ``horizon``.
+
+    Returns
+    -------
+    list of Entry
+        One :class:`Entry` per row of :data:`ROW_KEYS`, in that order: ``key``,
+        ``sensor``, ``error`` (labels); ``manoeuvre`` (the governing flight in words,
+        ``"none"`` if no flight excites the row); ``si_unit``; ``paper``
+        (:func:`paper_bound`); ``spec`` (the envelope bound at ``p.horizon``, with the
+        margin); ``worst`` and ``outage`` (the envelope bound at each horizon); ``single``
+        (:func:`single_bound` at ``p.horizon``); ``linear`` (the envelope bound without
+        margin); ``governing`` (the :class:`~derivations.specification.envelope.Flight`
+        or None). Bounds in the row's SI unit: gyro drift [rad/s], scale factors [1],
+        misalignments [rad], accelerometer bias [m/s²]; inf where no flight excites the row.
+    """
     from . import envelope
     eb = envelope.envelope_bounds(p)
     out = []
@@ -192,11 +342,32 @@ def as_json(p: Parameters, extra: dict | None = None) -> dict:
     """The stable JSON interface of ``python -m derivations table``.
 
     Per row: ``spec`` (the single-error envelope bound), ``paper``, ``single``
-    (the closed-form single-manoeuvre bound), ``governing_flight`` and the
-    display strings; SI. A row no envelope flight excites has ``spec`` null.
-    ``extra`` adds per-row fields: the joint budget's ``allocated``
+    (the closed-form single-manoeuvre bound), ``linear`` (the envelope bound
+    without margin), ``governing_flight`` and the display string; SI. A row no
+    envelope flight excites has ``spec`` null (and ``single``, ``linear`` where
+    infinite). ``extra`` adds per-row fields: the joint budget's ``allocated``
     (:func:`derivations.specification.budget.json_extra`) and the verification's
     ``simulated_peak_ratio`` (:func:`derivations.verification.checks.json_extra`).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set.
+    extra : dict, optional
+        ``{row key: {field: value}}`` merged into each row's entry (rows not in
+        :data:`ROW_KEYS` are ignored); None: nothing added.
+
+    Returns
+    -------
+    dict
+        ``parameters``: ``delta_r_m`` [m], ``outage_s`` [s], ``bank_rad`` [rad],
+        ``turn_angle_rad`` [rad] (signed: > 0 right), ``turns``, ``reversals``,
+        ``speed_changes``, ``delta_v_m_s`` [m/s] (signed), ``delta_v_sign``, ``speed_m_s``
+        and ``speed_min_m_s`` [m/s], ``earth_radius_m`` [m], ``gravity_m_s2`` [m/s²],
+        ``horizon``, ``margin`` (a fraction), ``allocation_method``; ``bounds``:
+        ``{row key: {si_unit, paper, spec, display, single, linear, governing_flight,
+        ...extra}}``, bounds in the row's SI unit (gyro drift [rad/s], scale factors [1],
+        misalignments [rad], accelerometer bias [m/s²]).
     """
     bounds = {}
     for e in table(p):
@@ -229,7 +400,20 @@ def _num(key: str, value: float, digits: int = 3) -> str:
 
 
 def envelope_table(p: Parameters):
-    """The declared envelope in words and units (a pandas DataFrame)."""
+    """The declared envelope in words and units (a pandas DataFrame).
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (its envelope fields, ``horizon`` and ``margin``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``envelope`` (the field in words), one column ``value`` (text in
+        display units: δr [m], outage [min], bank and heading change [°], speeds [m/s],
+        roll rate [°/s], longitudinal acceleration [m/s²], margin [%]).
+    """
     import math
 
     import pandas as pd
@@ -271,9 +455,25 @@ class SingleEntry:
 
 
 def single_table(p: Parameters) -> list[SingleEntry]:
-    """Tables 1-2 as derived, for the one characteristic manoeuvre of each row:
-    the closed forms of the generated module (what the in-browser calculator
-    computes), fast enough for a sweep."""
+    """Tables 1-2 as derived, for the one characteristic manoeuvre of each row.
+
+    The closed forms of the generated module (what the in-browser calculator
+    computes), fast enough for a sweep; no envelope search, no model margin.
+
+    Parameters
+    ----------
+    p : Parameters
+        The parameter set (as :func:`single_bound` reads it, and ``horizon``).
+
+    Returns
+    -------
+    list of SingleEntry
+        One :class:`SingleEntry` per row of :data:`ROW_KEYS`, in that order: ``key``,
+        ``sensor``, ``error``; ``paper`` (:func:`paper_bound`), ``worst`` and ``outage``
+        (:func:`single_bound` at each horizon), ``spec`` (at ``p.horizon``). Bounds in
+        the row's SI unit: gyro drift [rad/s], scale factors [1], misalignments [rad],
+        accelerometer bias [m/s²].
+    """
     out = []
     for key in ROW_KEYS:
         sensor, error = LABEL[key]

@@ -1,55 +1,26 @@
 """The aided phase's covariance analysis checked by Monte Carlo runs of pyins' Kalman filter.
 
-:mod:`derivations.specification.aided` predicts, from the book's derived error
-model, the σ of every error the filter leaves at the loss of GNSS and of the
-position error in the outage after it. This module runs an independent filter
-on simulated data many times and asks whether the spread of its actual errors
-lies within the chi-square band of that prediction.
+:func:`monte_carlo` runs pyins' feedback filter (its error model, sensor models, Kalman
+correction and strapdown integrator, run lean: without the per-step tables) many times on
+simulated data of the ``aided`` section's pattern and the outage after it, and returns an
+:class:`AidedMonteCarlo`: the sampled σ of each residual the filter leaves (:data:`QUANTITIES`:
+heading, tilts, velocity errors, gyro and accelerometer biases) every ``check_every`` s of the
+aided phase and at the loss, and of the position error (N, E) every ``outage_every`` s of the
+outage, with their chi-square band, against the σ :func:`derivations.specification.aided.analyse`
+predicts. :func:`pyins_feedback_agreement` sets the lean loop against pyins' own
+``run_feedback_filter`` on the same data.
 
-What is simulated (all pyins, version pinned in requirements.txt)
------------------------------------------------------------------
-* The truth: the aided pattern and the outage after it
-  (:func:`derivations.specification.aided.pattern`, the strapdown simulation's
-  own segments), an ideal IMU from :func:`pyins.sim.generate_imu`.
-* The IMU errors of each run: :meth:`pyins.inertial_sensor.Parameters.from_EstimationModel`
-  draws the turn-on biases, and pyins applies them with the white noise (ARW,
-  VRW) and the bias random walk (:func:`pyins.inertial_sensor.apply_imu_parameters`).
-* The initial error: :func:`pyins.sim.generate_pva_error` at the ``aided``
-  section's initial accuracies (position and velocity at the GNSS accuracies).
-* GNSS: :func:`pyins.sim.generate_position_measurements` and
-  :func:`pyins.sim.generate_ned_velocity_measurements` at the update rate.
+Key facts: all data are drawn by pyins (turn-on biases, white noise, bias random walk,
+initial error, GNSS fixes), the vertical channel held (7 states), IMU samples every
+:data:`IMU_DT` s; the covariance is propagated along the true trajectory, so the gains are
+the same in every run. The band: n·s²/σ² ~ χ²(n) of the zero-mean sample variance, every
+checked quantity and time covered together at ``confidence`` (Bonferroni); the book's build
+asserts it at :data:`BUILD_CONFIDENCE`. The pyins filter has no Gauss–Markov state: the IMU
+must have ``gm_sigma = 0``. Times [s], angles [rad], velocities [m/s], positions [m],
+biases [rad/s], [m/s²]; the paper's body axes X, Y, Z are pyins' x, −z, y. Results are
+cached on disk by the values (not the file name).
 
-The filter: pyins' feedback filter, run lean
---------------------------------------------
-pyins' own :func:`pyins.filters.run_feedback_filter` spends tens of
-milliseconds of pandas per step, hours for a Monte Carlo. The runs here use
-the same parts in the same order without the per-step tables: pyins' error
-model (:class:`pyins.error_model.InsErrorModel`, the "modified φ" model, 7
-states without the vertical channel), its sensor models
-(:class:`pyins.inertial_sensor.EstimationModel`: a bias state per axis, random
-constant plus random walk), its transition and noise matrices
-(``filters._compute_error_propagation_matrices``, Van Loan), its measurement
-Jacobians (``InsErrorModel.position_error_jacobian``,
-``ned_velocity_error_jacobian``), its sequential Kalman correction
-(:func:`pyins.kalman.correct`), its strapdown integrator (the numba kernel of
-:class:`pyins.strapdown.Integrator`) and its feedback (``correct_pva``, the
-sensor-estimate update and increment correction). One difference, stated: the
-covariance is propagated along the true trajectory instead of the estimated
-one (the gains are then the same in every run; the two differ by terms of the
-order of the navigation error). :func:`pyins_feedback_agreement` runs pyins'
-``run_feedback_filter`` on the same data and shows the difference is small.
-Because the gains are the same in every run, each epoch's are taken once from
-:func:`pyins.kalman.correct` (:func:`_gain`) and a run applies pyins' update
-x + K (z − H x) with them: the numbers of calling ``correct`` in every run, to the
-bit, in half the time.
-
-The band
---------
-For n runs the zero-mean sample variance s² of each error gives n·s²/σ² ~ χ²(n);
-all the checked quantities (the residuals every two minutes of the aided
-phase and at the loss, the position error every minute of the outage) are
-covered together at ``confidence`` by Bonferroni, as in
-:mod:`derivations.verification.monte_carlo`.
+The method in detail: docs/modules/verification_aided_mc.md.
 """
 from __future__ import annotations
 
@@ -73,7 +44,7 @@ IMU_DT = 0.1
 #: 6 min outage is one), and a build that a correct model can fail is no check; at
 #: 99.9 %, on up to one file in a thousand.
 BUILD_CONFIDENCE = 0.999
-#: the quantities compared while aided: label -> (covariance state, pyins column)
+#: the quantities compared while aided: label -> the covariance analysis's state name
 QUANTITIES = {"heading": "psi_U", "tilt N1": "psi_N", "tilt E1": "psi_E",
               "velocity N1": "dv_N", "velocity E1": "dv_E",
               "gyro bias X": "b_gyro_X", "gyro bias Y": "b_gyro_Y", "gyro bias Z": "b_gyro_Z",
@@ -416,6 +387,57 @@ def monte_carlo(imu: AD.IMUModel, p: Parameters, aided=None, runs: int = 100, se
     The loss is the analysis's (its worst point of the loss window, on a GNSS
     epoch); the outage is flown straight after it (the turn completed).
     Cached on disk by the values (not the file name).
+
+    Parameters
+    ----------
+    imu : derivations.specification.aided.IMUModel
+        The IMU as the filter models it (SI: turn-on bias σ, white-noise density, bias
+        random walk per triad); ``gm_sigma`` must be 0 on both triads.
+    p : Parameters
+        The frozen parameter set (SI units): the flight (``speed`` [m/s], ``altitude`` [m],
+        ``latitude`` [rad], ``roll_rate`` [rad/s]), the ``outage`` [s] and the ``aided``
+        section (pattern, GNSS accuracies [m], [m/s] and ``update_rate`` [Hz], the initial
+        heading and tilt accuracies [rad], 1σ).
+    aided : Aided or None
+        An aided phase to fly instead of ``p.aided`` (e.g. through
+        :meth:`Aided.with_overrides`); None: the parameter file's.
+    runs : int
+        The number of Monte Carlo runs (each seeded from ``seed``'s spawned sequence).
+    seed : int
+        The root seed of :class:`numpy.random.SeedSequence`.
+    confidence : float
+        The simultaneous level of the band over every quantity and time [1] (Bonferroni),
+        0 < confidence < 1.
+    outage : float or None
+        The length of the outage flown and analysed [s]; None (or 0): ``p.outage``.
+    check_every : float
+        The interval of the aided-phase check times [s from the start of aiding]; the loss
+        is checked as well.
+    outage_every : float
+        The interval of the outage check times [s since the loss], up to ``outage``.
+
+    Returns
+    -------
+    AidedMonteCarlo
+        ``name`` (the IMU's), ``runs``, ``confidence``, ``loss_time`` [s from the start of
+        aiding]; ``check_times`` [s from the start of aiding]; ``sample`` {quantity
+        (:data:`QUANTITIES`): sampled σ (root mean square over the runs) at the check times},
+        ``lower``, ``upper`` its simultaneous χ² interval and ``predicted`` the covariance
+        analysis's σ there (SI: [rad], [m/s], [rad/s], [m/s²]); ``outage_times`` [s since the
+        loss]; ``outage_sample`` (m, 2) σ of δp (N, E) [m], ``outage_lower``,
+        ``outage_upper`` its interval and ``outage_predicted`` the predicted σ (m, 2) [m];
+        ``inside``, ``inside_at(confidence)``, ``bands_at(confidence)`` and ``outside()``
+        read them.
+
+    Raises
+    ------
+    ParameterError
+        When ``aided`` is None and the parameter set has no ``aided`` section.
+    ValueError
+        When ``imu`` has a Gauss–Markov bias (``gm_sigma`` not 0): the pyins filter has no
+        such state.
+    FloatingPointError
+        When the filter diverges (a non-finite correction).
     """
     a = aided or require_aided(p)
     q = dataclasses.replace(p, source="", aided=a)
@@ -481,6 +503,34 @@ def pyins_feedback_agreement(imu: AD.IMUModel, p: Parameters, seconds: float = 1
     "position"}`` (dimensionless), and the two filters' heading σ at the end
     ``{"heading_sigma_pyins", "heading_sigma_lean"}`` [rad]. Cached on disk by
     the values (not the file name).
+
+    Parameters
+    ----------
+    imu : derivations.specification.aided.IMUModel
+        The IMU as the filter models it (SI); ``gm_sigma`` must be 0 on both triads.
+    p : Parameters
+        The frozen parameter set (SI units), with an ``aided`` section.
+    seconds : float
+        How long the two filters run from the start of aiding [s]; taken down to a whole
+        number of GNSS intervals.
+    seed : int
+        The seed of the run's data (pyins' draws, :class:`numpy.random.RandomState`).
+
+    Returns
+    -------
+    dict
+        ``heading``: max over the epochs of |ψ_U(pyins) − ψ_U(lean)| / σ_ψU; ``velocity``
+        and ``position``: the largest difference of the N and E components divided by the
+        analysis's σ of the N1 component (``dv_N``, ``dr_N``) [1]; ``heading_sigma_pyins``
+        (pyins' heading σ at its last output) and ``heading_sigma_lean`` (the lean loop's
+        prior σ of the heading state at the last GNSS epoch) [rad].
+
+    Raises
+    ------
+    ParameterError
+        When the parameter set has no ``aided`` section.
+    ValueError
+        When ``imu`` has a Gauss–Markov bias (``gm_sigma`` not 0).
     """
     a = require_aided(p)
     return _agreement_disk(imu, dataclasses.replace(p, source="", aided=a), float(seconds), int(seed))

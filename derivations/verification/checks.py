@@ -1,45 +1,29 @@
-"""Verification of every single-error bound by two independent checks.
+"""Verification of every single-error bound by two independent checks, and of the envelope.
 
-For each of the six rows of Tables 1-2 the book's bound (``spec.bound(key, P)``,
-at the parameter file's horizon) is checked twice:
+The closed-form bounds of Tables 1-2 (:func:`spec.single_bound`, at the parameter file's
+horizon): :func:`linear_check` (the linear Schuler channel integrated by ``solve_ivp``
+against the closed form; the forcing from :func:`forcing_per_unit`) and
+:func:`strapdown_check` (pyins' nonlinear strapdown simulation, every axis of the row at
+the bound with the worst signs, one combined run; the flight from :func:`trajectory_row`);
+both for every row (:func:`verify_all`, :func:`summary_table`, :func:`plot_row`). The
+envelope's bounds (:func:`spec.bound`) in the same simulation: a row on its governing
+flight (:func:`governing_check`, :func:`initial_check`, :func:`governing_table`), every row
+on each verification flight (:func:`check_flight`, :func:`verify_envelope`,
+:func:`flights_table`, :func:`plot_envelope`), every error at once at its allocated limit
+(:func:`joint_check`); the CLI JSON (:func:`json_extra`, :func:`initial_json_extra`,
+:func:`joint_json`).
 
-1. :func:`linear_check` — the **linear model, numerically**: the Schuler
-   channel's right-hand sides, lambdified from
-   :func:`derivations.theory.channel.kinematic_model` (not retyped), are integrated
-   with :func:`scipy.integrate.solve_ivp` (DOP853, rtol 1e-10) under the row's
-   forcing (drift rate √2·b; tilt step Δα left by the manoeuvre, from a
-   levelling-balanced state; velocity step δk·dV), and compared with the
-   closed form ``bounds.rows()[key].response``. The forcing is recomputed
-   here from the manoeuvre models of :mod:`derivations.theory.turn` and
-   :mod:`derivations.theory.sensor_models`, so the check covers dsolve, the
-   integration of δv and the simplifications of :mod:`derivations.theory.bounds`.
+Key facts: bounds SI (rad/s, 1, rad, m/s², and rad, m/s for the errors at the loss);
+results are ratios peak |δp| / δr [1], verified when at most 1, and times [s] from the loss
+of GNSS. The table's checks always fly the **180° turn** the tables are derived for
+(:data:`TABLE_TURN`), whatever ``turn_angle`` says. Windows: the gyro drift over the
+outage; "worst" up to the end of the manoeuvre + T_S/2 + 120 s (:data:`MARGIN`); "outage"
+up to the end of the manoeuvre + outage (the envelope's checks: up to the outage). The IMU
+interval is :data:`DEFAULT_DT` s. Results are cached in the process and on disk by the
+parameter values. Nothing here prints (but the progress line of :mod:`derivations.common.progress`
+when it is on); pyins' pandas warnings are silenced.
 
-2. :func:`strapdown_check` — the **full nonlinear strapdown simulation** of
-   :mod:`derivations.simulation.strapdown` (pyins): every axis of the row at the bound,
-   the worst combination of signs (found by superposition of the single-axis
-   runs), then one *combined* run with all axes injected at once with those
-   signs. The reported ratio is the combined run's peak horizontal error over
-   δr (the superposed peak is reported as well). Flight parameters (speed,
-   altitude, latitude, roll rate, acceleration, bank, dV, outage, δr) come
-   from the parameter file.
-
-Turn angle
-----------
-The tables are derived for the 180° heading turn (the worst case), and
-``spec.bound`` is that 180° bound whatever ``P.turn_angle`` says. The
-verification of the table therefore always flies a **180° turn**, even when
-the parameter file's ``turn_angle`` differs (``delta_psi`` below can override
-it for other experiments).
-
-Windows
--------
-* gyro drift: [0, outage] of straight flight from the loss of GNSS;
-* ``horizon="worst"``: the whole flight up to the end of the manoeuvre
-  + T_S/2 + 120 s (the Schuler peak after the manoeuvre);
-* ``horizon="outage"``: up to the end of the manoeuvre + outage.
-
-Nothing here prints; pyins' pandas warnings are silenced inside the
-simulation calls, so the command line's JSON and the notebooks stay clean.
+The method in detail: docs/modules/verification_checks.md.
 """
 from __future__ import annotations
 
@@ -108,6 +92,19 @@ def forcing_per_unit(key: str):
     (Δα = c·b) or ``'velocity'`` (δv(0) = c·b). What this module checks
     independently is the channel's response to it: the ODE integration against
     the closed form. 180° turn.
+
+    Parameters
+    ----------
+    key : str
+        One of the six sensor rows (:data:`ROW_KEYS`): "gyro.drift", "gyro.scale_factor",
+        "gyro.misalignment", "accel.bias", "accel.scale_factor", "accel.misalignment".
+
+    Returns
+    -------
+    tuple
+        ``(kind, coefficient)``: kind "drift", "tilt" or "velocity"; the coefficient c a
+        SymPy expression in the symbols of :mod:`derivations.theory.symbols` (R, g, the bank
+        γ, dV, V, t_out), δω [rad/s], Δα [rad] or δv(0) [m/s] per unit error b (SI).
     """
     from ..theory.bounds import rows
     return rows()[key].forcing
@@ -131,6 +128,39 @@ def linear_check(key: str, p: Parameters, bound: float | None = None,
     initial tilt ``alpha_0`` (δa = g·α0), which the closed form must not
     depend on. Returns the maximum absolute difference of δr and both series
     (|δr|, metres).
+
+    Parameters
+    ----------
+    key : str
+        One of the six sensor rows (:data:`ROW_KEYS`): "gyro.drift", "gyro.scale_factor",
+        "gyro.misalignment", "accel.bias", "accel.scale_factor", "accel.misalignment".
+    p : Parameters
+        The frozen parameter set (SI units).
+    bound : float or None
+        The error magnitude b, SI ([rad/s], [1], [rad], [m/s²]); None: the closed-form
+        bound :func:`spec.single_bound` at ``p.horizon``.
+    points : int
+        The number of points of the comparison grid over [0, t_end].
+    alpha_0 : float
+        The initial tilt of the levelling-balanced state of a tilt-step row [rad].
+    rtol : float
+        The relative tolerance of ``solve_ivp`` (the absolute ones are fixed: 1e-14 m/s,
+        1e-18 rad, 1e-12 m).
+
+    Returns
+    -------
+    LinearCheck
+        ``key``; ``bound`` b [SI]; ``forcing``: ``delta_omega`` [rad/s] (drift), or
+        ``alpha_0``, ``Delta_alpha`` [rad] and ``delta_a`` [m/s²] (tilt), or ``v0`` [m/s]
+        (velocity); ``max_abs_diff``: max |δr_ode − δr_closed| on the grid [m] (the ODE's
+        sign matched to the closed form's); ``peak``: max |δr_closed| [m]; ``series``: a
+        DataFrame indexed by time [s from the manoeuvre], columns "closed", "ode" (|δr|
+        [m]); ``relative_diff`` = max_abs_diff / peak [1].
+
+    Raises
+    ------
+    RuntimeError
+        When ``solve_ivp`` fails.
     """
     from scipy.integrate import solve_ivp
 
@@ -197,6 +227,21 @@ def trajectory_row(key: str, p: Parameters) -> int:
     The accelerometer scale factor is verified on the manoeuvre that governs
     its bound: the 180° heading turn when its velocity chord 2V exceeds the
     speed change |dV|, the speed change otherwise (as in the derivation).
+
+    Parameters
+    ----------
+    key : str
+        One of the six sensor rows (:data:`ROW_KEYS`): "gyro.drift", "gyro.scale_factor",
+        "gyro.misalignment", "accel.bias", "accel.scale_factor", "accel.misalignment".
+    p : Parameters
+        The frozen parameter set (SI units): ``speed`` [m/s] and ``delta_v`` [m/s] are read.
+
+    Returns
+    -------
+    int
+        The row number of :data:`derivations.simulation.strapdown.ROWS` whose flight is
+        flown: 1 straight flight (gyro drift), 2, 3, 4, 6 the heading turn, 5 the speed
+        change; the accelerometer scale factor flies 4 (the turn) when 2V ≥ |dV|, else 5.
     """
     if key == "accel.scale_factor" and 2 * p.speed >= abs(p.delta_v):
         return STRAPDOWN_ROW["accel.bias"]          # the heading-turn flight
@@ -268,6 +313,34 @@ def strapdown_check(key: str, p: Parameters, dt: float = DEFAULT_DT,
     the combined run over the bound's window, its time and the series).
     Results are cached per (key, parameter values, dt, bound, turn) within the
     process and on disk.
+
+    Parameters
+    ----------
+    key : str
+        One of the six sensor rows (:data:`ROW_KEYS`): "gyro.drift", "gyro.scale_factor",
+        "gyro.misalignment", "accel.bias", "accel.scale_factor", "accel.misalignment".
+    p : Parameters
+        The frozen parameter set (SI units): the flight, the manoeuvres, the outage [s],
+        δr [m] and the horizon (the window) are read.
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+    bound : float or None
+        The magnitude injected on every axis, SI ([rad/s], [1], [rad], [m/s²]); None: the
+        closed-form bound :func:`spec.single_bound` at ``p.horizon``.
+    delta_psi : float
+        The heading change of the turn flown [rad] (default :data:`TABLE_TURN`, π).
+
+    Returns
+    -------
+    StrapdownCheck
+        ``key``; ``bound`` [SI]; ``ratio``: the combined run's max horizontal |δr| over the
+        window / δr [1]; ``ratio_superposed``: the worst superposition of the single-axis
+        runs / δr [1]; ``peak_time`` of the combined run [s from the loss of GNSS, the start
+        of the flight]; ``manoeuvre`` (start, end) [s] ((0, 0) for straight flight);
+        ``window`` (t0, t1) [s]; ``linearity_error``: max |combined − superposed| / peak
+        [1]; ``signs`` (±1 per axis); ``turn_angle`` flown [rad] (0 off the turn);
+        ``series``: a DataFrame indexed by time [s], columns "combined", "superposed"
+        (|δr| [m]); ``peak_time_after_manoeuvre`` [s].
     """
     b = spec.single_bound(key, p) if bound is None else float(bound)
     return _strapdown(key, dataclasses.replace(p, source=""), float(dt), b, float(delta_psi))
@@ -288,7 +361,28 @@ class RowVerification:
 
 
 def verify_all(p: Parameters, dt: float = DEFAULT_DT, linear: bool = True) -> dict:
-    """Both checks for every row, at the spec bound and (strapdown) the paper's."""
+    """Both checks for every row, at the spec bound and (strapdown) the paper's.
+
+    The spec bound is the closed form of the row's characteristic manoeuvre
+    (:func:`spec.single_bound` at ``p.horizon``); the paper's, its printed formula
+    (:func:`spec.paper_bound`).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+    linear : bool
+        Also run :func:`linear_check` at the spec bound.
+
+    Returns
+    -------
+    dict
+        ``{key: RowVerification}`` for the six rows: ``paper_bound`` and ``spec_bound``
+        [SI]; ``linear`` (:class:`LinearCheck`, None without ``linear``); ``at_spec`` and
+        ``at_paper`` (:class:`StrapdownCheck` at the two bounds).
+    """
     out = {}
     for key in ROW_KEYS:
         out[key] = RowVerification(
@@ -300,7 +394,20 @@ def verify_all(p: Parameters, dt: float = DEFAULT_DT, linear: bool = True) -> di
 
 
 def summary_table(results: dict) -> pd.DataFrame:
-    """Paper bound, book bound (display units), peak/δr at both, peak time."""
+    """Paper bound, book bound (display units), peak/δr at both, peak time.
+
+    Parameters
+    ----------
+    results : dict
+        ``{key: RowVerification}`` of :func:`verify_all`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by (sensor, error): "paper bound", "book bound" (display strings),
+        "peak/δr at paper bound", "peak/δr at book bound" [1] (3 decimals), "peak time [min]"
+        (from the loss of GNSS) and "after manoeuvre [min]" of the run at the book bound.
+    """
     import pandas as pd
     rows = []
     for key, r in results.items():
@@ -323,6 +430,20 @@ def json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
     The strapdown peak/δr of each row on its governing envelope flight at the
     single-error bound (the parameter file's horizon), every axis at the bound,
     worst signs; ``verified`` is peak/δr <= 1. Prints nothing.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    dict
+        ``{key: {"simulated_peak_ratio", "verified"}}`` for the six sensor rows: the
+        combined run's peak/δr [1] (:func:`governing_check`; None for a row no envelope
+        flight excites, then ``verified`` True) and whether it is at most 1.
     """
     out = {}
     for key in ROW_KEYS:
@@ -334,7 +455,22 @@ def json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
 
 def initial_json_extra(p: Parameters, dt: float = DEFAULT_DT) -> dict:
     """Per initial-error row: the strapdown peak/δr of the row alone at its single-error
-    bound on its governing flight (:func:`initial_check`), and ``verified`` (≤ 1)."""
+    bound on its governing flight (:func:`initial_check`), and ``verified`` (≤ 1).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    dict
+        ``{key: {"simulated_peak_ratio", "verified"}}`` for "initial.heading" and
+        "initial.velocity": peak/δr [1] in the parameter file's reading, and whether it is
+        at most 1.
+    """
     from ..specification import initial_errors as IE
     out = {}
     for key in IE.ROW_KEYS:
@@ -347,7 +483,24 @@ def joint_json(p: Parameters, dt: float = DEFAULT_DT) -> dict:
     """The CLI JSON's ``budget.simulated``: the unit at its allocated limits, every
     deterministic error at once with the worst joint signs, on the joint
     governing flight, in the strapdown simulation; ``verified`` when
-    (|d| + k·σ) ≤ δr at every time of the window. Prints nothing."""
+    (|d| + k·σ) ≤ δr at every time of the window. Prints nothing.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    dict
+        ``flight`` (words); ``peak_ratio``: max of (|d| + k·σ)/δr [1];
+        ``deterministic_ratio``: max of |d|/(δr − k·σ) [1]; ``peak_time_s`` [s after the
+        loss of GNSS]; ``linear_peak_ratio``: the linear model's (|d| + k·σ)/δr on the same
+        flight [1]; ``verified``: ``peak_ratio`` ≤ 1 (:func:`joint_check`, the parameter
+        file's reading).
+    """
     j = joint_check(p, dt=dt)
     return {"flight": j.flight.describe(), "peak_ratio": j.ratio,
             "deterministic_ratio": j.deterministic_ratio, "peak_time_s": j.peak_time,
@@ -546,7 +699,33 @@ def _joint(flight, p: Parameters, h: str, dt: float) -> JointRun:
 
 
 def joint_check(p: Parameters, horizon: str | None = None, dt: float = DEFAULT_DT) -> JointRun:
-    """The unit at its allocated limits on the joint governing flight (cached on disk)."""
+    """The unit at its allocated limits on the joint governing flight (cached on disk).
+
+    Every deterministic error (the six sensor rows, every axis, and the heading and
+    velocity errors at the loss) at its allocated limit (:func:`budget.bounds`) with the
+    worst joint signs (the superposed single-axis runs, :func:`budget.support`, at the
+    worst time), in one all-at-once strapdown run, plus k·σ(t) of the random rows at their
+    allocated limits. In the worst reading the drift acts within the outage only and its
+    own part is held at its value at t_out.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    JointRun
+        ``flight`` (envelope.Flight, :func:`budget.allocate`'s governing one), ``horizon``;
+        ``ratio``: max over the window of (|d(t)| + k·σ(t))/δr [1];
+        ``deterministic_ratio``: max of |d(t)|/(δr − k·σ(t)) [1]; ``peak_time`` [s after
+        the loss of GNSS]; ``signs`` (±1: the 24 sensor axes, then the heading and the N1,
+        E1 velocity); ``linear_ratio``: the linear model's (|d| + k·σ)/δr [1].
+    """
     from dataclasses import replace
     return _joint_disk(replace(p, source=""), horizon or p.horizon, float(dt))
 
@@ -562,7 +741,30 @@ def check_flight(flight, label: str, p: Parameters, dt: float = DEFAULT_DT,
     """Every row at its single-error bound on one flight, worst signs (superposition
     of the single-axis strapdown runs), both horizons; optionally every error at
     once at its allocated limit, in the parameter file's reading (:func:`_joint`,
-    one all-at-once run)."""
+    one all-at-once run).
+
+    Parameters
+    ----------
+    flight : envelope.Flight
+        The flight flown (from the loss of GNSS).
+    label : str
+        Why it is flown (kept in the result).
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+    allocated : bool
+        Also fly every error at once at its allocated limit (:func:`_joint`).
+
+    Returns
+    -------
+    FlightCheck
+        ``flight``, ``label``; ``ratio`` {(key, horizon): simulated peak/δr of the row alone
+        at its single-error bound :func:`spec.bound`, the worst superposition of its
+        single-axis runs} [1] (rows the envelope does not excite left out); ``linear_ratio`` the same in the linear model [1]; ``allocated_ratio``
+        {p.horizon: (|d| + k·σ)/δr} and ``deterministic_ratio`` {p.horizon:
+        |d|/(δr − k·σ)} [1] (empty without ``allocated``).
+    """
     from ..specification import envelope as E
     traj, ts = _flight_trajectory(flight, p, dt)
     runs = _component_runs(flight, p, dt)
@@ -608,6 +810,27 @@ def governing_check(key: str, p: Parameters, horizon: str | None = None,
     Cached in the process and on disk (:mod:`derivations.common.cache`), keyed by
     the values it depends on (not the file's name, the allocation or the random
     rows: :func:`derivations.specification.envelope.without_unread`).
+
+    Parameters
+    ----------
+    key : str
+        One of the six sensor rows (:data:`ROW_KEYS`): "gyro.drift", "gyro.scale_factor",
+        "gyro.misalignment", "accel.bias", "accel.scale_factor", "accel.misalignment".
+    p : Parameters
+        The frozen parameter set (SI units).
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    GoverningCheck or None
+        ``key``, ``horizon``, ``flight`` (envelope.Flight), ``bound`` (the envelope's
+        single-error bound, SI); ``ratio``: the combined run's peak/δr [1];
+        ``ratio_superposed``: the worst superposition's [1]; ``linear_ratio``: the linear
+        model's, (1 − margin) by construction [1]; ``in_band``: ``ratio`` within
+        :data:`GOVERNING_BAND`. None when no envelope flight excites the row.
     """
     from ..specification import envelope as E
     return _governing(key, E.without_unread(p), horizon or p.horizon, float(dt))
@@ -647,7 +870,25 @@ def _governing_disk(key: str, p: Parameters, h: str, dt: float) -> GoverningChec
 def initial_check(key: str, p: Parameters, horizon: str | None = None,
                   dt: float = DEFAULT_DT) -> GoverningCheck:
     """An initial-error row at its single-error bound on its governing flight, every
-    axis at once with the worst signs, in pyins' strapdown integrator (cached)."""
+    axis at once with the worst signs, in pyins' strapdown integrator (cached).
+
+    Parameters
+    ----------
+    key : str
+        "initial.heading" (one axis [rad]) or "initial.velocity" (the N1 and E1 axes [m/s]).
+    p : Parameters
+        The frozen parameter set (SI units).
+    horizon : str or None
+        The reading of "within δr": "outage" or "worst"; None: ``p.horizon``.
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    GoverningCheck
+        As :func:`governing_check`'s, ``bound`` the row's envelope bound (heading [rad],
+        velocity [m/s]).
+    """
     from ..specification import envelope as E
     return _initial_disk(key, E.without_unread(p), horizon or p.horizon, float(dt))
 
@@ -677,7 +918,22 @@ def _initial_disk(key: str, p: Parameters, h: str, dt: float) -> GoverningCheck:
 def verify_envelope(p: Parameters, dt: float = DEFAULT_DT, allocated: bool = True) -> list:
     """:func:`check_flight` on every flight of
     :func:`derivations.specification.envelope.verification_flights`
-    (cached on disk, :mod:`derivations.common.cache`, keyed by the parameter values)."""
+    (cached on disk, :mod:`derivations.common.cache`, keyed by the parameter values).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+    allocated : bool
+        Also fly every error at once at its allocated limit on each flight.
+
+    Returns
+    -------
+    list
+        Of :class:`FlightCheck`, one per verification flight, in their order.
+    """
     from dataclasses import replace
     return _verify_envelope(replace(p, source=""), float(dt), bool(allocated))
 
@@ -689,7 +945,23 @@ def _verify_envelope(p: Parameters, dt: float, allocated: bool) -> list:
 
 
 def governing_table(p: Parameters, dt: float = DEFAULT_DT) -> pd.DataFrame:
-    """Each row's single-error bound on its governing flight, both horizons."""
+    """Each row's single-error bound on its governing flight, both horizons.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    dt : float
+        The IMU sample interval of the strapdown runs [s] (default :data:`DEFAULT_DT`, 0.1 s).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by (requirement, reading): "single-error bound" (display string),
+        "governing flight" (words), "linear model / δr" and "strapdown / δr" [1] (strings,
+        3 decimals), "in the band 0.90 to 1.00" ("yes" or "NO"); a row no flight excites
+        in a reading is left out.
+    """
     import pandas as pd
     from ..specification import envelope as E
     rows = []
@@ -709,7 +981,20 @@ def governing_table(p: Parameters, dt: float = DEFAULT_DT) -> pd.DataFrame:
 
 
 def flights_table(checks: list) -> pd.DataFrame:
-    """Per verification flight: the largest row peak/δr and the allocated one, per horizon."""
+    """Per verification flight: the largest row peak/δr and the allocated one, per horizon.
+
+    Parameters
+    ----------
+    checks : list
+        Of :class:`FlightCheck` (:func:`verify_envelope`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by the flight (words): "why" (its label), "largest row alone / δr (worst)"
+        and "(outage)", and "every error at its limit / δr (h)" where computed [1] (strings,
+        3 decimals).
+    """
     import pandas as pd
     rows = []
     for c in checks:
@@ -725,7 +1010,21 @@ def flights_table(checks: list) -> pd.DataFrame:
 def plot_envelope(checks: list, p: Parameters):
     """Simulated peak/δr of every row alone at its single-error bound on every
     verification flight (dots), both readings, and of the unit with every error
-    at its allocated limit, (|d| + k·σ)/δr (crosses), in the file's reading."""
+    at its allocated limit, (|d| + k·σ)/δr (crosses), in the file's reading.
+
+    Parameters
+    ----------
+    checks : list
+        Of :class:`FlightCheck` (:func:`verify_envelope`), one abscissa each.
+    p : Parameters
+        The frozen parameter set (SI units); not read.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per reading: peak |δp| / δr [1] per flight, the line 1 and
+        :data:`GOVERNING_BAND`.
+    """
     import matplotlib.pyplot as plt
 
     from ..specification import envelope as E
@@ -756,6 +1055,19 @@ def plot_row(r: RowVerification, p: Parameters):
     The linear model's time is measured from the (instantaneous) manoeuvre;
     the strapdown run's from the middle of its manoeuvre (the loss of GNSS for
     the drift). δr is dashed.
+
+    Parameters
+    ----------
+    r : RowVerification
+        One row of :func:`verify_all`.
+    p : Parameters
+        The frozen parameter set (SI units): δr [m] is read.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        |δp| [km] against the time since the manoeuvre (the loss of GNSS for the drift)
+        [min].
     """
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 3.4))

@@ -44,7 +44,25 @@ class Check:
 
 def flights(p: Parameters) -> dict:
     """The flights checked: straight, the largest turn at the largest speed, an S-turn,
-    a speed change, and a turn flown from the middle of the outage."""
+    a speed change, and a turn flown from the middle of the outage.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): the largest heading change ``turn_angle`` (taken
+        in magnitude, [rad]) at the largest ``bank`` [rad], ``delta_v`` (in magnitude, a
+        speed-up [m/s]), the speed range ``speed`` and ``speed_min`` [m/s] and the ``outage``
+        [s] are read.
+
+    Returns
+    -------
+    dict
+        ``{label: envelope.Flight}``: "straight" and "turn at the loss" (one right turn of
+        |turn_angle| at ``bank`` from the loss of GNSS) at ``speed``; "turn from
+        mid-outage" (the same turn started at outage/2 [s after the loss], rounded to 1 ms)
+        at ``speed``; "S-turn" (that turn, then the same turn back) and "speed change" (+|dV|)
+        at ``speed_min``.
+    """
     top = abs(p.turn_angle)
     turn = E.Manoeuvre("turn", angle=top, bank=p.bank)
     back = E.Manoeuvre("turn", angle=-top, bank=p.bank)
@@ -57,7 +75,36 @@ def flights(p: Parameters) -> dict:
 
 
 def check(p: Parameters) -> list:
-    """Every flight of :func:`flights`, every initial error: a :class:`Check`."""
+    """Every flight of :func:`flights`, every initial error: a :class:`Check`.
+
+    Each flight is flown by pyins' strapdown integrator with an ideal IMU, the vertical
+    channel held, started with the true attitude (not levelled), once per initial error (a heading error of
+    :data:`HEADING`, 0.1°, computed minus true, positive to the right; a velocity error of
+    :data:`VELOCITY`, 0.1 m/s, along N1 or E1: the flights start heading north), taken
+    against the error-free run, at the IMU interval :data:`DT` (0.2 s), over the window of
+    the book's response (the outage and the Schuler peak after the last manoeuvre). The
+    per-unit responses of :func:`derivations.specification.initial_errors.response`
+    (the book's model, and with the Earth and transport rates) are scaled to the same error
+    and interpolated onto the run's times. Cached on disk by the values (not the file name);
+    pyins' warnings are silenced.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): the envelope (:func:`flights`), the flight's
+        altitude [m] and latitude [rad], gravity and Earth radius, and the ``outage`` [s].
+
+    Returns
+    -------
+    list
+        Of :class:`Check`, flight by flight in :func:`flights` order, each with the three
+        errors "heading", "velocity N1", "velocity E1": ``magnitude`` injected [rad | m/s];
+        ``pyins_peak``, ``book_peak``, ``earth_peak``, the largest horizontal |δr| of the
+        strapdown run, the book's model and the Earth-rate model over the window [m];
+        ``book_error`` and ``earth_error``, the largest |model − pyins| (horizontal vector
+        difference) over the window divided by ``pyins_peak`` [1]; ``at_outage``, |δr| at
+        the outage time (pyins, book, earth) [m].
+    """
     import dataclasses
     return _check_disk(dataclasses.replace(p, source=""))
 

@@ -69,9 +69,53 @@ def _flight(p: Parameters, dt: float):
 def monte_carlo(key: str, p: Parameters, runs: int = 400, value: float | None = None,
                 dt: float = 0.5, seed: int = 12, confidence: float = 0.95,
                 check_every: float = 60.0) -> MonteCarlo:
-    """:func:`_monte_carlo`, cached on disk (:mod:`derivations.common.cache`): the runs
-    are drawn from ``seed``, so the result is a function of the arguments, and the
-    book's build, nbval and the tests sample it once."""
+    """Sample σ(t) of the pyins horizontal error for one random row, against σ_r(t).
+
+    Straight level flight over the outage, heading north, every axis of the row's sensor
+    carrying an independent process of parameter ``value``, each run integrated by pyins
+    and taken relative to the error-free run (:func:`_monte_carlo` states the method).
+    Cached on disk (:mod:`derivations.common.cache`): the runs are drawn from ``seed``, so
+    the result is a function of the arguments, and the book's build, nbval and the tests
+    sample it once.
+
+    Parameters
+    ----------
+    key : str
+        A random row of :data:`derivations.specification.random_rows.ROWS`: "gyro.arw",
+        "gyro.bias_instability", "accel.vrw" or "accel.bias_instability".
+    p : Parameters
+        The frozen parameter set (SI units): the flight's ``speed`` [m/s], ``altitude`` [m],
+        ``latitude`` [rad], the ``outage`` [s], the Earth (R, g) and the Gauss–Markov
+        correlation times ``random_tau_gyro``, ``random_tau_accel`` [s] are read.
+    runs : int
+        The number of Monte Carlo runs.
+    value : float or None
+        The row's parameter on every axis, SI: the white-noise density (ARW [rad/√s], VRW
+        [m/s/√s]) or the Gauss–Markov bias's stationary 1σ ([rad/s], [m/s²]); None: the
+        row's single bound (:func:`derivations.specification.random_rows.bound`, over the
+        outage).
+    dt : float
+        The IMU sample interval of the runs [s].
+    seed : int
+        The seed of the random generator every run is drawn from.
+    confidence : float
+        The simultaneous level of the intervals at the check times over both axes [1]
+        (Bonferroni), 0 < confidence < 1.
+    check_every : float
+        The interval of the check times [s]: ``check_every``, 2·``check_every``, ... up to
+        the outage.
+
+    Returns
+    -------
+    MonteCarlo
+        ``key``, ``value`` (SI, as injected), ``runs``; ``time`` [s since the loss of GNSS];
+        ``sigma`` (n, 2): the sampled σ (root mean square over the runs) of the error along
+        north and east [m]; ``derived``: the derived per-axis σ_r(t) at ``value`` [m];
+        ``confidence``; ``check_times`` [s]; ``lower``, ``upper`` (m, 2): the simultaneous
+        χ² interval on σ there [m]; ``band_lower``, ``band_upper`` (n, 2): the pointwise
+        95 % interval at every time [m]; ``derived_at_checks`` [m] and ``inside`` (the
+        derived σ within every interval).
+    """
     from dataclasses import replace
     return _monte_carlo(key, replace(p, source=""), int(runs), None if value is None else float(value),
                         float(dt), int(seed), float(confidence), float(check_every))
@@ -149,7 +193,19 @@ def _monte_carlo(key: str, p: Parameters, runs: int = 400, value: float | None =
 
 
 def plot_monte_carlo(results):
-    """Sampled σ(t) (both axes, pointwise 95 % band) against the derived σ_r(t)."""
+    """Sampled σ(t) (both axes, pointwise 95 % band) against the derived σ_r(t).
+
+    Parameters
+    ----------
+    results : sequence of MonteCarlo
+        Up to four results of :func:`monte_carlo`, one panel each (a 2×2 grid; the check
+        times' interval drawn for the north axis).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        σ of δp [m] against the time since the outage began [min].
+    """
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(2, 2, figsize=(9, 6), sharex=True)
     for ax, mc in zip(axes.flat, results):
@@ -287,6 +343,37 @@ def joint(p: Parameters, runs: int = 400, dt: float = 0.5, seed: int = 20,
     The reading's quantile of the radial error at each check time, with its
     order-statistic interval, is compared with δr; the linear rule
     (|d| + k·σ) at the same times is kept beside it.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): the envelope, δr [m], the margin, the
+        allocation method, the random rows' reading and correlation times [s].
+    runs : int
+        The number of Monte Carlo runs.
+    dt : float
+        The IMU sample interval of the runs [s] (also the Gauss–Markov discretisation step).
+    seed : int
+        The seed of the random generator (the Gauss–Markov sequences and pyins' noise seeds).
+    confidence : float
+        The level of the order-statistic interval of the quantile at each check time [1],
+        0 < confidence < 1 (pointwise, not simultaneous).
+    check_every : float
+        The interval of the check times [s after the loss of GNSS]: ``check_every``,
+        2·``check_every``, ... up to the outage.
+
+    Returns
+    -------
+    JointMonteCarlo
+        ``runs``; ``probability``: the reading's (0.95 for R95, 0.5 for CEP; for
+        "1sigma-per-axis" 1 − e^(−1/2) ≈ 0.393, P(ρ ≤ σ) of a circular 2-D Gaussian) [1];
+        ``confidence``; ``flight`` (envelope.Flight, the joint governing flight of the
+        outage reading); ``check_times`` [s after the loss]; ``quantile`` of the radial
+        error |δp| over the runs, its interval ``lower``, ``upper``, the linear rule
+        ``linear`` (|d| + k·σ) and ``deterministic`` (|d|, one run without noise), all [m]
+        at the check times; ``delta_r`` [m]; ``worst`` (index of the largest quantile),
+        ``quantile_ratio``, ``lower_ratio``, ``upper_ratio`` (there, per δr [1]) and
+        ``passed`` (the upper limit within δr at every check time).
     """
     from dataclasses import replace
     return _joint_disk(replace(p, source=""), int(runs), float(dt), int(seed), float(confidence),
@@ -344,7 +431,18 @@ def _draw_quantiles(ax, mc, interval: str, quantile: str, linear: str) -> None:
 
 
 def plot_joint(mc: JointMonteCarlo):
-    """The reading's quantile of |δp| over the runs, its interval, and the linear rule."""
+    """The reading's quantile of |δp| over the runs, its interval, and the linear rule.
+
+    Parameters
+    ----------
+    mc : JointMonteCarlo
+        A result of :func:`joint`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The horizontal error [km] against the time since the loss of GNSS [min], with δr.
+    """
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.8, 3.6))
     _draw_quantiles(ax, mc, f"{100 * mc.confidence:.0f} % interval of the quantile",
@@ -390,7 +488,28 @@ class PopulationMonteCarlo(_Quantiles):
 def population_flights(p: Parameters, method: str | None = None) -> tuple:
     """The probability allocation's governing flight and the next worst of the
     enumerated flights (not its mirror image: a flight whose worst radius ties
-    the governing one's to 1e-9 is the same flight turned the other way)."""
+    the governing one's to 1e-9 is the same flight turned the other way).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    method : str or None
+        The allocation method, "equal" or "weighted"; None: ``p.allocation_method``.
+
+    Returns
+    -------
+    tuple
+        ``(governing, next)`` of envelope.Flight (the governing one refined, the next the
+        enumerated flight of the next largest worst radius at the allocation's σ); only
+        ``(governing,)`` when every enumerated flight ties with the first.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`derivations.specification.probability.allocate` (a bad method, or
+        "weighted" without weights).
+    """
     from ..specification import probability as PS
     a = PS.allocate(p, method)
     norm = PS._norm(p)
@@ -432,6 +551,54 @@ def population(p: Parameters, flight=None, runs: int = 400, dt: float = 0.5, see
     which part of the error the two differ in. ``sigma`` ((source, 1σ SI) pairs,
     :func:`derivations.specification.probability.product_sigmas`) draws a product's
     population instead of the allocation's.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units): the envelope, δr [m], the margin and reserve,
+        the reading and the correlation times [s].
+    flight : envelope.Flight or None
+        The flight flown; None: the allocation's governing one (:func:`population_flights`).
+    runs : int
+        The number of units drawn (one strapdown run each).
+    dt : float
+        The IMU sample interval of the runs [s] (also the Gauss–Markov discretisation step).
+    seed : int
+        The seed of the random generator (the units, the Gauss–Markov sequences, pyins'
+        noise seeds).
+    confidence : float
+        The level of the order-statistic interval of the quantile at each check time [1],
+        0 < confidence < 1 (pointwise).
+    check_every : float
+        The interval of the check times [s after the loss of GNSS], up to the outage.
+    method : str or None
+        The probability allocation's method, "equal" or "weighted"; None:
+        ``p.allocation_method``.
+    sources : str
+        Which sources keep their σ: "all", "systematic" (the sensor rows and the errors at
+        the loss) or "noise" (the four random rows); the others are zero.
+    sigma : tuple or None
+        ((source key, 1σ SI), ...) to draw instead of the allocation's σ (a source not
+        named: zero); units as :func:`derivations.specification.probability.sigmas`.
+
+    Returns
+    -------
+    PopulationMonteCarlo
+        ``runs``; ``probability`` (the reading's, as :func:`joint`) [1]; ``confidence``;
+        ``flight``; ``check_times`` [s after the loss]; ``quantile`` of |δp| over the units,
+        its interval ``lower``, ``upper`` and ``linear`` (the linear model's radius of the
+        same probability; for "1sigma-per-axis" the larger axis' σ), all [m] at the check
+        times; ``delta_r`` [m]; ``linear_ratio`` (largest radius per δr) and ``agreement``
+        (largest quantile over largest radius) [1]; ``quantile_ratio``, ``upper_ratio``,
+        ``passed`` as :func:`joint`'s.
+
+    Raises
+    ------
+    ValueError
+        When ``sources`` is not one of :data:`POPULATION_SOURCES`.
+    ParameterError
+        As :func:`derivations.specification.probability.allocate` (a bad method, or
+        "weighted" without weights).
     """
     from dataclasses import replace
     if sources not in POPULATION_SOURCES:
@@ -491,7 +658,20 @@ _population_disk = disk_cache(_population_impl)
 
 def plot_population(results: list):
     """The reading's quantile of |δp| over the population with its interval, and the
-    linear model's radius, on each flight of ``results`` (PopulationMonteCarlo)."""
+    linear model's radius, on each flight of ``results`` (PopulationMonteCarlo).
+
+    Parameters
+    ----------
+    results : list
+        Of :class:`PopulationMonteCarlo` (:func:`population`), one panel each, titled in
+        order "governing flight", "next worst flight" (the panels after the second are
+        not drawn).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The horizontal error [km] against the time since the loss of GNSS [min], with δr.
+    """
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 3.6), sharey=True,
                              squeeze=False)

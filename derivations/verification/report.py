@@ -41,7 +41,19 @@ def beside(p: Parameters):
     fork would not carry), on Linux (a fork after macOS's frameworks are loaded
     is not safe), with the cache on and two cores; otherwise
     the block runs alone. The child is waited for at the end of the block, and
-    ended first if the block raised."""
+    ended first (SIGTERM) if the block raised. The child prints nothing, and a failure
+    in it is ignored (this process then computes what is missing).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units) whose single-error checks the child computes.
+
+    Yields
+    ------
+    None
+        Control to the block (``with beside(p): ...``); the result is the cache's.
+    """
     import os
     import signal
     import sys
@@ -79,7 +91,37 @@ def beside(p: Parameters):
 
 
 def compute(p: Parameters) -> dict:
-    """``{"allocated", "conservative", "rows", "budget", "alone"}`` (see the module docstring)."""
+    """Every number ``table`` prints, verified: the budget and its strapdown checks.
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+
+    Returns
+    -------
+    dict
+        ``allocated``: the joint budget's limits (:func:`budget.bounds`: ``{key: limit}``, SI,
+        every deterministic row a maximum per axis, either sign, every random row a 1σ per
+        axis; inf where the envelope does not excite the row); ``conservative``: the
+        triangle inequality's (:func:`budget.conservative_bounds`, the same keys and units);
+        ``rows``: per sensor row, :func:`budget.json_extra` with the strapdown check of
+        :func:`checks.json_extra` (``simulated_peak_ratio`` [1] or None, ``verified``);
+        ``budget``: :func:`budget.json_section`, with ``simulated``
+        (:func:`checks.joint_json`) and each ``initial`` row completed by
+        :func:`checks.initial_json_extra`; ``alone``: ``{key: simulated_peak_ratio}`` of the
+        six sensor rows (each alone at its single-error bound, peak/δr [1]).
+
+    Raises
+    ------
+    VerificationFailed
+        When a row alone at its single-error bound, or every error at once at its allocated
+        limit, reaches more than δr in the strapdown simulation (one line naming them; the
+        command line prints it and exits 1).
+    ParameterError
+        As :func:`budget.json_section` (a bad allocation method, or "weighted" without
+        weights).
+    """
     allocated = budget.bounds(p)
     conservative = budget.conservative_bounds(p)
     rows = budget.json_extra(p)
@@ -104,7 +146,38 @@ def compute(p: Parameters) -> dict:
 
 
 def as_json(p: Parameters, result: dict | None = None) -> dict:
-    """The stable JSON of ``table --format json`` (a dict; SI units)."""
+    """The stable JSON of ``table --format json`` (a dict; SI units).
+
+    Parameters
+    ----------
+    p : Parameters
+        The frozen parameter set (SI units).
+    result : dict or None
+        What :func:`compute` returned for ``p``; None: computed here.
+
+    Returns
+    -------
+    dict
+        :func:`derivations.specification.spec.as_json` with the rows of ``result``
+        (``parameters``, with ``source``, ``statistic`` and ``reserve`` added; ``bounds``,
+        per sensor row, with ``simulated_peak_ratio`` and ``verified``); ``random``
+        (:func:`random_rows.json_section`, each row with ``allocated`` and
+        ``allocated_conservative`` [SI], ``allocated_display``, ``allocated_fraction`` (z)
+        [1] and ``statistic``); ``budget`` (``result["budget"]``, with ``statistic``, the
+        declared one, and ``probability``, :func:`probability.json_section`); ``tests``
+        (``{field: SI value}``). Every row of ``bounds``, ``random.rows`` and
+        ``budget.initial`` gets ``definition`` (:func:`datasheet.definition`),
+        ``limit_statistic``, ``limit`` (in the declared statistic: the bound allocation's
+        limit, or the probability allocation's 1σ, SI; None when not finite),
+        ``conditions`` and ``test_method``.
+
+    Raises
+    ------
+    VerificationFailed
+        As :func:`compute`, when ``result`` is None.
+    ParameterError
+        As :func:`compute`, and from :func:`probability.sigmas` (the probability statistic).
+    """
     result = compute(p) if result is None else result
     data = spec.as_json(p, result["rows"])
     data["parameters"]["source"] = p.source
