@@ -356,6 +356,24 @@ def test_a_turn_on_bias_enters_as_its_sigma_and_a_maximum_is_taken_as_one_sigma(
     assert rows["gyro.scale_factor"].field == "not a state"
 
 
+def test_a_scale_factor_tolerance_is_not_a_turn_on_bias():
+    """A scale factor or misalignment published as an "initial tolerance" (the
+    MPU-6050's 3 %) stays a deterministic row: it must not overwrite the sensor's
+    turn-on bias, which the scale-factor rows, converted last, used to do."""
+    imu, conv = FF.convert({"gyro.drift": (0.349, "initial tolerance", "maximum"),
+                            "gyro.scale_factor": (0.03, "initial tolerance", "maximum"),
+                            "accel.misalignment": (0.02, "initial tolerance", "maximum")}, P)
+    assert imu.gyro.bias == 0.349 and imu.accel.bias == 0.0
+    rows = {c.row: c for c in conv}
+    assert rows["gyro.scale_factor"].field == "not a state" and rows["gyro.scale_factor"].value is None
+    assert rows["accel.misalignment"].field == "not a state"
+    imu, _ = FF.for_product("MPU-6050", P)
+    from derivations.specification import products
+    mpu = {pr.name: pr for pr in products.load()}["MPU-6050"].figures
+    assert imu.gyro.bias == pytest.approx(mpu["gyro.drift"].value)
+    assert imu.accel.bias == pytest.approx(mpu["accel.bias"].value)
+
+
 def test_an_in_run_instability_becomes_a_gauss_markov_sigma_by_the_derived_factor():
     f = FF.gauss_markov_factors()
     # the factors are the derivation's, and the ones the issue quotes roughly

@@ -134,7 +134,8 @@ def convert(figures: dict, p: Parameters, name: str = "IMU",
             tau_min: dict | None = None) -> tuple[IMUModel, list]:
     """The IMU model of a product's figures and how each figure entered it.
 
-    A figure's target is chosen by its kind (:func:`rule`), not by its row; an
+    A bias row's figure goes where its kind says (:func:`rule`), not by its row; a
+    scale-factor or misalignment row is never a state, whatever its kind; an
     in-run bias instability B becomes σ = (c/p)·B (:func:`gauss_markov_factors`),
     every other figure enters as it is. A row not published is zero in the model.
 
@@ -178,7 +179,9 @@ def convert(figures: dict, p: Parameters, name: str = "IMU",
                                    rule("")[1]))
             continue
         value, kind, stat = (f.value, f.kind, f.statistic) if hasattr(f, "kind") else f
-        target, text = rule(kind, stat)
+        # a scale factor or misalignment is never a state, whatever its kind says (a
+        # scale factor's "initial tolerance" is not a turn-on bias)
+        target, text = rule(kind, stat) if row in ROW_FIELD else rule("")
         sensor = row.split(".")[0]
         if target == "not a state":
             conv.append(Conversion(row, kind, stat, value, "not a state", 0.0, None, text))
