@@ -41,7 +41,7 @@ def test_a_record_travels_and_its_key_follows_what_was_read(tmp_path, monkeypatc
     assert again["key"] == rec["key"]
     p = params.load()
     from derivations.common import cache
-    sources = cache.dependency_hash(rec["modules"])
+    sources = cache.dependency_hash(rec["modules"], exact=True)
     files = BI.parameter_files()
     assert BI.inputs_key(rec, sources, p, files) == rec["key"]
     # a field it read with another value is another key; a field it did not read is not

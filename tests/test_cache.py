@@ -53,8 +53,11 @@ def test_prose_is_not_part_of_the_key_and_code_is(tmp_path):
     env.write_text(env.read_text() + "def _later():\n    \"\"\"Says what it does.\"\"\"\n    return 1\n")
     prose = key()
     assert prose != base                                  # a new function is code
+    exact = cache.dependency_hash(("derivations.specification.envelope",), pkg, exact=True)
     env.write_text(env.read_text().replace('"""Says what it does."""', '"""Says it better."""'))
     assert key() == prose
+    # a notebook's outputs key on the bytes: a page may print the function's source
+    assert cache.dependency_hash(("derivations.specification.envelope",), pkg, exact=True) != exact
     env.write_text(env.read_text().replace("return 1\n", "return 2\n"))
     assert key() != prose
     env.write_text(text)

@@ -79,13 +79,13 @@ def code_hash(notebook: Path) -> str:
 
 
 def package_hash() -> str:
-    """sha256 of every source of the package (names and code: a docstring or a
-    comment is not code, :func:`derivations.common.cache.code_of`)."""
-    from ..common.cache import code_of
+    """sha256 of every source of the package (names and bytes: a page may print a
+    function's source, docstring included, so a notebook's outputs key on the bytes
+    where the derivation's results key on the code)."""
     h = hashlib.sha256()
     for path in sorted(PACKAGE.rglob("*.py")):
         name = path.relative_to(PACKAGE).as_posix()
-        h.update(name.encode() + b"\0" + code_of(path) + b"\0")
+        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()
 
 
@@ -132,7 +132,7 @@ def record(entry: dict, notebook: Path) -> dict:
         parameters = params.load()
     except Exception as exc:              # the key then holds the error, as the build's does
         parameters = str(exc)
-    sources = cache.dependency_hash(entry["modules"]) if entry["modules"] else package_hash()
+    sources = cache.dependency_hash(entry["modules"], exact=True) if entry["modules"] else package_hash()
     entry["key"] = inputs_key(entry, sources, parameters, parameter_files())
     entry["code"] = code_hash(notebook)
     return entry
@@ -156,7 +156,7 @@ def stored_current(notebook: Path) -> bool:
         parameters = params.load()
     except Exception as exc:
         parameters = str(exc)
-    sources = cache.dependency_hash(rec["modules"]) if rec.get("modules") else package_hash()
+    sources = cache.dependency_hash(rec["modules"], exact=True) if rec.get("modules") else package_hash()
     return inputs_key(rec, sources, parameters, parameter_files()) == rec.get("key")
 
 
@@ -234,7 +234,7 @@ class Inputs:
         """The hash of the package's sources that ``modules`` depend on (once per build)."""
         if modules not in self._sources:
             from ..common import cache
-            self._sources[modules] = cache.dependency_hash(modules)
+            self._sources[modules] = cache.dependency_hash(modules, exact=True)
         return self._sources[modules]
 
     def current(self, docname) -> str | None:

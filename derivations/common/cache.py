@@ -19,7 +19,8 @@ cache), in a file whose name is a hash of
 So an edit of the code of a module the result depends on (or a SymPy upgrade)
 gives a new key and the next call re-derives, while an edit elsewhere (any
 line of ``book/display.py`` for the envelope search), or of a docstring or a
-comment anywhere, keeps it; the notebooks, the
+comment anywhere, keeps it (a notebook's stored outputs are keyed on the bytes:
+:mod:`derivations.book.book_inputs`, as a page may print a function's source); the notebooks, the
 command line and the tests share the same files. A missing, unreadable or corrupt file is recomputed and rewritten
 (written to a temporary name, then renamed, so a reader never sees half a
 file). A function of the parameters takes them as an argument (a frozen
@@ -175,12 +176,14 @@ def _versions() -> bytes:
             f"python {sys.version_info[:2]}\0").encode()
 
 
-def dependency_hash(names, package: Path = PACKAGE) -> str:
-    """sha256 of :func:`dependencies` (names and code, :func:`code_of`) and the
-    libraries' versions."""
+def dependency_hash(names, package: Path = PACKAGE, exact: bool = False) -> str:
+    """sha256 of :func:`dependencies` (names and code, :func:`code_of`; with ``exact``
+    their bytes: a page that shows a function's source shows its docstring too) and
+    the libraries' versions."""
     h = hashlib.sha256(_versions())
     for path in dependencies(tuple(names), package):
-        h.update(path.relative_to(package).as_posix().encode() + b"\0" + code_of(path) + b"\0")
+        body = path.read_bytes() if exact else code_of(path)
+        h.update(path.relative_to(package).as_posix().encode() + b"\0" + body + b"\0")
     return h.hexdigest()
 
 
