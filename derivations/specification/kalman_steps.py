@@ -78,12 +78,12 @@ def update(x, P, z, H, R):
     -------
     tuple
         ``(x⁺, P⁺, K)``: the updated state (n,), its covariance (n, n) in Joseph form,
-        symmetrised ((P + Pᵀ)/2), and the gain K = P⁻Hᵀ(HP⁻Hᵀ + R)⁻¹ (n, m).
+        symmetrised ((P + P^T)/2), and the gain K = P⁻H^T(HP⁻H^T + R)⁻¹ (n, m).
 
     Raises
     ------
     numpy.linalg.LinAlgError
-        The innovation covariance HP⁻Hᵀ + R is singular.
+        The innovation covariance HP⁻H^T + R is singular.
     """
     S = H @ P @ H.T + R                     # the innovation's covariance
     K = np.linalg.solve(S, H @ P).T         # K = P H^T S⁻¹ (S and P symmetric)
