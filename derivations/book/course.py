@@ -481,6 +481,8 @@ def page_figures(page_html: str, page_dir: Path, slides_dir: Path) -> tuple:
     import os
 
     from bs4 import BeautifulSoup
+
+    from .sphinx_ext import placeholder_alt
     soup = BeautifulSoup(page_html, "html.parser")
     out = []
     for fig in soup.find_all("figure"):
@@ -501,8 +503,8 @@ def page_figures(page_html: str, page_dir: Path, slides_dir: Path) -> tuple:
         target = os.path.normpath(os.path.join(page_dir, img["src"]))
         src = Path(os.path.relpath(target, slides_dir)).as_posix()
         alt = (img.get("alt") or "").strip()
-        if not alt or alt == img["src"] or alt.lower().endswith((".png", ".svg", ".jpg")):
-            alt = text                  # a glued figure's alt is its file: the caption says more
+        if placeholder_alt(alt, img["src"]):
+            alt = text                  # a page built without FigureAltText: the caption says more
         out.append(Figure(src, alt, caption))
     return tuple(out)
 

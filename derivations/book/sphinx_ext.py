@@ -354,6 +354,13 @@ def _join_table_symbols(app, doctree, docname) -> None:
         join_symbols(table)
 
 
+def placeholder_alt(alt: str, uri: str) -> bool:
+    """True when an image's alternative text says nothing: empty, or its file's
+    name (what HTML writes for a glued figure)."""
+    alt = (alt or "").strip()
+    return not alt or alt == uri or alt.lower().endswith((".png", ".svg", ".jpg"))
+
+
 def alt_text(figure: nodes.figure) -> str:
     """A figure's caption as one line of plain text ("" without a caption)."""
     cap = next(iter(figure.findall(nodes.caption)), None)
@@ -374,8 +381,7 @@ class FigureAltText(SphinxPostTransform):
             if not text:
                 continue
             for img in fig.findall(nodes.image):
-                alt = img.get("alt", "").strip()
-                if not alt or alt == img.get("uri") or alt.lower().endswith((".png", ".svg", ".jpg")):
+                if placeholder_alt(img.get("alt", ""), img.get("uri")):
                     img["alt"] = text
 
 
